@@ -45,6 +45,7 @@ endif()
 
 enable_testing()
 
+include(GNUInstallDirs)  # install destinations used by generated/ and runtime/ (docs/library.md)
 add_subdirectory(generated)
 add_subdirectory(runtime)
 if(HHC_BUILD_DERIVE)
@@ -59,3 +60,26 @@ if(HHC_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# Install (docs/library.md): `cmake --install build --prefix P` puts the libraries (hhc::runtime,
+# hhc::kernels), the public and generated headers, the executables, the case files and the CMake
+# package (find_package(hhc)) under P. The rules for the libraries and headers are in generated/ and
+# runtime/; the developer tools and the package are here.
+include(CMakePackageConfigHelpers)
+foreach(tool hhc-derive hhc-verify)
+  if(TARGET ${tool})
+    install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+set(HHC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hhc)
+set(HHC_INSTALL_CASESDIR ${CMAKE_INSTALL_DATADIR}/hhc/cases)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/cases/ DESTINATION ${HHC_INSTALL_CASESDIR} FILES_MATCHING PATTERN "*.toml")
+install(EXPORT hhcTargets NAMESPACE hhc:: FILE hhcTargets.cmake DESTINATION ${HHC_INSTALL_CMAKEDIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hhcConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/hhcConfig.cmake INSTALL_DESTINATION ${HHC_INSTALL_CMAKEDIR}
+  PATH_VARS HHC_INSTALL_CASESDIR CMAKE_INSTALL_INCLUDEDIR)
+# 0.x: a new minor version may change the API, so only the same major.minor is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/hhcConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/hhcConfig.cmake ${PROJECT_BINARY_DIR}/hhcConfigVersion.cmake
+  DESTINATION ${HHC_INSTALL_CMAKEDIR})
