@@ -13,8 +13,9 @@ cmake --build "$BUILD" -j "$(nproc)"
 "$BUILD/bin/hhc-verify" velocities                    # derived 4.44-4.47 vs the printed ones
 "$BUILD/bin/hhc-verify" consistency                   # kernels vs GiNaC at 32 digits
 "$BUILD/bin/hhc-verify" jacobians --samples 2000      # analytic Jacobians vs Ceres
-# The report's soft-in-plane rotor (section 7.1): modes, full propulsive trim at mu = 0.3, and the
-# trimmed periodic response with unsteady aerodynamics, Floquet stability and 4/rev hub loads.
-"$BUILD/bin/hhcsim" modes cases/soft_inplane.toml
-"$BUILD/bin/hhcsim" trim cases/soft_inplane.toml --mu 0.3
-"$BUILD/bin/hhcsim" response cases/soft_inplane.toml --mu 0.3 --json --timing
+# Every study the report made with its soft-in-plane rotor (`hhcsim run`, docs/cli.md): modes, flap
+# and full trims over mu, trimmed responses with Floquet stability and hub loads for quasisteady and
+# unsteady aerodynamics, the HHC transfer matrix and a closed loop at mu = 0.3. JSON, CSV and figures
+# in out/soft_inplane/, a summary table on the terminal, progress on stderr.
+OUT=${HHC_OUT_DIR:-out/soft_inplane}
+"$BUILD/bin/hhcsim" run cases/soft_inplane.toml --out "$OUT"

@@ -371,3 +371,37 @@ TEST(controlLoop, DualControllersConvergeWithModerateProbing) {
     EXPECT_LT(rel, 1e-4) << ctl.name();  // same criterion as the other controllers above
   }
 }
+
+TEST(controlLoop, KalmanNoiseScaledWithUnitsGivesTheSameCommands) {
+  // The report's Kalman variances (section 9.3) are numbers in the units of its Z and T. Measuring
+  // Z in units k times smaller (Z' = k Z, T' = k T) and scaling every variance by k^2
+  // (KalmanNoise::scaled) must give the same commands: the cautious global loop (controller 4) is
+  // invariant. Without the scaling it is not (the caution term P22 sum W_zjj competes with T'T).
+  const int m = 6, n = 6;
+  const double k = 0.05;  // about our T / the report's (docs/validation-hhc.md section 1)
+  PlantSetup s = make_setup(77);
+  const auto run = [&](double unit, const KalmanNoise& noise) {
+    KalmanIdentifier id(KalmanCase::kGlobalZ0T, CovarianceForm::kShared, noise, Eigen::VectorXd::Zero(m),
+                        unit * s.T_init);
+    MinVarianceController ctl(mv(Model::kGlobal, Caution::kCautious, m, n));
+    LoopOptions lo;
+    lo.cost_weights = Weights::vibration_only(m, n);
+    HhcLoop loop(id, ctl, lo);
+    LinearPlant p(unit * s.plant.Z0(), unit * s.plant.T(), 0.0, 5);
+    return loop.run([&](const Eigen::VectorXd& th) { return p(th); }, Eigen::VectorXd::Zero(n), 4);
+  };
+  const KalmanNoise report = KalmanNoise::later_study();
+  const auto a = run(1.0, report);
+  const auto b = run(k, report.scaled(k * k));
+  const auto c = run(k, report);
+  double diff_scaled = 0.0, diff_unscaled = 0.0;
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    diff_scaled = std::max(diff_scaled, (a[i].theta - b[i].theta).cwiseAbs().maxCoeff());
+    diff_unscaled = std::max(diff_unscaled, (a[i].theta - c[i].theta).cwiseAbs().maxCoeff());
+  }
+  const double scale = a.back().theta.cwiseAbs().maxCoeff();
+  EXPECT_LT(diff_scaled, 1e-9 * scale);
+  EXPECT_GT(diff_unscaled, 1e-3 * scale);  // the unscaled tuning is a different controller
+  EXPECT_THROW(report.scaled(0.0), std::invalid_argument);
+  EXPECT_THROW(report.scaled(std::nan("")), std::invalid_argument);
+}

@@ -39,15 +39,13 @@ Eigen::MatrixXd table(const double t[6][6]) {
   return M;
 }
 
-// A 2x2 block B = rotation part [[p, q], [-q, p]] + reflection part [[r, s], [s, -r]] (unique).
-struct BlockParts {
+// Rotation / reflection magnitudes of a 2x2 block (hhcloop::block_parts).
+struct BlockMagnitudes {
   double rotation, reflection;
 };
-BlockParts parts(const Eigen::MatrixXd& T, int i, int j) {
-  const Eigen::Matrix2d B = T.block<2, 2>(2 * i, 2 * j);
-  const double p = 0.5 * (B(0, 0) + B(1, 1)), q = 0.5 * (B(0, 1) - B(1, 0));
-  const double r = 0.5 * (B(0, 0) - B(1, 1)), s = 0.5 * (B(0, 1) + B(1, 0));
-  return {std::hypot(p, q), std::hypot(r, s)};
+BlockMagnitudes parts(const Eigen::MatrixXd& T, int i, int j) {
+  const auto b = hhc::hhcloop::block_parts(T, i, j);
+  return {b.rotation(), b.reflection()};
 }
 
 struct Fixture {
@@ -176,6 +174,36 @@ TEST(hhcOpenLoop, TransferMatrixStructureQuasisteady) {
   // asserted at 3%.
   const auto cen = hhc::hhcloop::transfer_matrix_central(plant, Eigen::VectorXd::Zero(6), 0.02);
   EXPECT_LT((inc.T - cen.T).cwiseAbs().maxCoeff(), 0.03 * inc.T.cwiseAbs().maxCoeff());
+
+  // The report convention (PlantOptions::convention, plant.hpp): the user's cosine harmonics enter
+  // with reversed sign, so T_report = T_printed diag(1, -1, 1, -1, 1, -1) (central differences are
+  // odd in the step, so the two runs evaluate the same physical inputs in a different order; they
+  // agree to the response tolerance) and every block has the report's reflection form.
+  auto ro = options(hhc::response::AeroModel::quasisteady, f.c);
+  ro.convention = hhc::hhcloop::HhcConvention::report;
+  NonlinearPlant rplant(f.c, f.blade, f.trimmed, ro);
+  const auto rcen = hhc::hhcloop::transfer_matrix_central(rplant, Eigen::VectorXd::Zero(6), 0.02);
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(6);
+  for (int k = 1; k < 6; k += 2) d(k) = -1.0;
+  EXPECT_LT((rcen.T - cen.T * d.asDiagonal()).cwiseAbs().maxCoeff(), 1e-3 * cen.T.cwiseAbs().maxCoeff());
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const auto b = parts(rcen.T, i, j);
+      EXPECT_LT(b.rotation, 0.05 * b.reflection) << "report convention, block " << i << "," << j;
+    }
+}
+
+TEST(hhcConvention, ReportConventionNegatesTheCosineHarmonics) {
+  using hhc::hhcloop::HhcConvention;
+  Eigen::VectorXd th(6);
+  th << 1, 2, 3, 4, 5, 6;
+  Eigen::VectorXd expect(6);
+  expect << 1, -2, 3, -4, 5, -6;
+  EXPECT_EQ(hhc::hhcloop::to_printed(th, HhcConvention::report), expect);
+  EXPECT_EQ(hhc::hhcloop::to_printed(th, HhcConvention::printed), th);
+  EXPECT_EQ(hhc::hhcloop::to_printed(hhc::hhcloop::to_printed(th, HhcConvention::report), HhcConvention::report), th);
+  EXPECT_EQ(hhc::hhcloop::parse_hhc_convention("report"), HhcConvention::report);
+  EXPECT_THROW(hhc::hhcloop::parse_hhc_convention("mirror"), hhc::InputError);
 }
 
 TEST(hhcOpenLoop, LinearInThetaCcToThreeDegrees) {

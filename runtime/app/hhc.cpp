@@ -27,11 +27,13 @@ struct HhcOptions {
   double mu = 0.3;
   std::string controller = "fixed-gain", mode = "global", objective = "shears";
   std::string aero = "unsteady", apparent_mass = "on";
+  std::string convention = "printed";  // sign convention of the HHC input harmonics (plant.hpp)
   int iterations = 5;
   double step_mu = -1.0;
   int step_iterations = 5;
   double lambda = 1.0, max_amplitude = 0.0;
   std::string noise = "later";
+  double noise_scale = 1.0;  // multiplies every Kalman variance (units of Z^2)
   std::string transfer = "increments";  // increments | central (the initial T)
   double central_step = 0.02;
   bool json = false, timing = false, verbose = false;
@@ -88,6 +90,7 @@ bool trim_at(const Case& c, const Blade& blade, double mu, const HhcOptions& o, 
 hhcloop::PlantOptions plant_options(const HhcOptions& o, const Case& c) {
   hhcloop::PlantOptions po;
   po.model = model_options(o);
+  po.convention = hhcloop::parse_hhc_convention(o.convention);
   po.response.harmonics = o.harmonics > 0 ? o.harmonics : c.discretization.harmonics;
   po.response.tolerance = o.tolerance;
   po.objective = o.objective == "shears" ? hhcloop::Objective::shears : hhcloop::Objective::shears_moments;
@@ -176,7 +179,8 @@ int run_hhc(const HhcOptions& o) {
   lo.controller = kind;
   lo.mode = o.mode == "local" ? control::Model::kLocal : control::Model::kGlobal;
   lo.iterations = o.iterations;
-  lo.noise = o.noise == "first" ? control::KalmanNoise::first_study() : control::KalmanNoise::later_study();
+  lo.noise = (o.noise == "first" ? control::KalmanNoise::first_study() : control::KalmanNoise::later_study())
+                 .scaled(o.noise_scale);
   lo.lambda = o.lambda;
   lo.max_amplitude_deg = o.max_amplitude;
   const auto znames = hhcloop::measurement_names(plant.options().objective);
@@ -216,7 +220,7 @@ int run_hhc(const HhcOptions& o) {
   j["controller"] = hhcloop::to_string(kind);
   j["mode"] = kind == hhcloop::ControllerKind::fixed_gain || kind == hhcloop::ControllerKind::lms ? "local" : o.mode;
   j["objective"] = o.objective;
-  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"noise", o.noise}, {"lambda", o.lambda},
+  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"convention", o.convention}, {"noise", o.noise}, {"noise_scale", o.noise_scale}, {"lambda", o.lambda},
                   {"transfer", o.transfer}};
   j["units"] = {{"theta", "deg, Eqn 6.92 order [0s, 0c, cs, cc, ss, sc]"},
                 {"Z", "N_b/rev sine, cosine hub-load harmonics normalized by I_b (5.59), Eqn 6.93 / 10.2 order"},
@@ -283,6 +287,21 @@ int run_hhc(const HhcOptions& o) {
   return 0;
 }
 
+// Rotation and reflection parts of every 2x2 block of T (hhcloop::block_parts), rows = loads.
+nlohmann::ordered_json block_form_json(const Eigen::MatrixXd& T) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (int i = 0; i < T.rows() / 2; ++i) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (int k = 0; k < 3; ++k) {
+      const auto b = hhcloop::block_parts(T, i, k);
+      row.push_back({{"rotation", b.rotation()}, {"reflection", b.reflection()},
+                     {"form", b.reflection() > b.rotation() ? "reflection" : "rotation"}});
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 int run_open(const HhcOptions& o) {
   Case c = load_case(o.case_file);
   const Blade blade = structure::apply_frequency_targets(c);
@@ -295,7 +314,7 @@ int run_open(const HhcOptions& o) {
   j["mu"] = o.mu;
   j["converged"] = true;
   j["study"] = o.study;
-  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}};
+  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"convention", o.convention}};
   j["trim"] = trim_j;
   j["measurement_names"] = hhcloop::measurement_names(plant.options().objective);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
@@ -309,6 +328,7 @@ int run_open(const HhcOptions& o) {
       const double t_inc = since(t0);
       j["Z_baseline"] = vec(inc.Z_base);
       j["T_increments"] = matrix_json(inc.T);
+      j["block_form"] = block_form_json(inc.T);
       t0 = Clock::now();
       const auto cen = hhcloop::transfer_matrix_central(plant, zero, o.central_step);
       const double t_cen = since(t0);
@@ -388,6 +408,9 @@ void add_common(CLI::App* s, HhcOptions& o) {
   s->add_option("--mu", o.mu, "advance ratio")->required()->check(CLI::Range(0.0, 1.0));
   s->add_option("--aero", o.aero, "quasisteady | unsteady")->check(CLI::IsMember({"quasisteady", "unsteady"}));
   s->add_option("--apparent-mass", o.apparent_mass, "on | off")->check(CLI::IsMember({"on", "off"}));
+  s->add_option("--convention", o.convention,
+                "sign of the HHC cosine harmonics: printed (Eqn 6.88) | report (the form of Tables 8.1, 8.2)")
+      ->check(CLI::IsMember({"printed", "report"}));
   s->add_option("--objective", o.objective, "shears (Eqn 6.93) | shears-moments (Eqn 10.2)")
       ->check(CLI::IsMember({"shears", "shears-moments"}));
   s->add_option("--tolerance", o.tolerance, "N_c of Eqn 3.38 for each response")->check(CLI::PositiveNumber);
@@ -411,6 +434,9 @@ void register_hhc(CLI::App& app, Action& action) {
   h->add_option("--step-iterations", ho->step_iterations, "iterations after the step")->check(CLI::Range(0, 100));
   h->add_option("--lambda", ho->lambda, "lambda_c / lambda_D of cautious / dual control")->check(CLI::PositiveNumber);
   h->add_option("--noise", ho->noise, "Kalman noise of section 9.3: later (default) | first")->check(CLI::IsMember({"later", "first"}));
+  h->add_option("--noise-scale", ho->noise_scale,
+                "multiply every Kalman variance by this (the report's values in other units of Z, T)")
+      ->check(CLI::PositiveNumber);
   h->add_option("--max-amplitude-deg", ho->max_amplitude, "limit each HHC channel amplitude (0: none)")->check(CLI::NonNegativeNumber);
   h->add_option("--transfer", ho->transfer, "initial T: increments (1/3 deg, section 8.4) | central")
       ->check(CLI::IsMember({"increments", "central"}));

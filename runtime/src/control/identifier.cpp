@@ -60,6 +60,17 @@ KalmanNoise KalmanNoise::first_study() {
   return k;
 }
 
+KalmanNoise KalmanNoise::scaled(double s) const {
+  if (!(s > 0.0) || !std::isfinite(s)) throw std::invalid_argument("KalmanNoise::scaled: the scale must be finite and > 0");
+  KalmanNoise n = *this;
+  n.V *= s;
+  n.W0 *= s;
+  n.WT *= s;
+  n.P0_Z0 *= s;
+  n.P0_T *= s;
+  return n;
+}
+
 KalmanNoise KalmanNoise::later_study() {
   KalmanNoise k;
   k.V = k.W0 = k.WT = 0.3e-7;

@@ -32,6 +32,32 @@ Eigen::VectorXd measure_harmonics(const hubloads::HubLoads& loads, Objective o) 
   return Z;
 }
 
+HhcConvention parse_hhc_convention(const std::string& s) {
+  if (s == "printed") return HhcConvention::printed;
+  if (s == "report") return HhcConvention::report;
+  throw InputError("(command line)", "--convention", "printed | report, got '" + s + "'");
+}
+
+Eigen::VectorXd to_printed(const Eigen::VectorXd& theta, HhcConvention c) {
+  Eigen::VectorXd t = theta;
+  if (c == HhcConvention::report)
+    for (Eigen::Index k = 1; k < t.size(); k += 2) t(k) = -t(k);  // the cosine harmonics of 6.92
+  return t;
+}
+
+double BlockParts::rotation() const { return std::hypot(p, q); }
+double BlockParts::reflection() const { return std::hypot(r, s); }
+
+BlockParts block_parts(const Eigen::MatrixXd& T, int load, int channel) {
+  const Eigen::Matrix2d B = T.block<2, 2>(2 * load, 2 * channel);
+  BlockParts b;
+  b.p = 0.5 * (B(0, 0) + B(1, 1));
+  b.q = 0.5 * (B(0, 1) - B(1, 0));
+  b.r = 0.5 * (B(0, 0) - B(1, 1));
+  b.s = 0.5 * (B(0, 1) + B(1, 0));
+  return b;
+}
+
 NonlinearPlant::NonlinearPlant(const Case& c, const Blade& tuned_blade, const response::Controls& trimmed,
                                PlantOptions options)
     : case_(c), blade_(tuned_blade), trim_(trimmed), opt_(std::move(options)) {
@@ -78,7 +104,7 @@ const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg
   const auto t0 = std::chrono::steady_clock::now();
   response::Controls ctl = trim_;
   const control::HhcInputLayout layout;
-  ctl.hhc = layout.unpack(theta_deg * kDeg);
+  ctl.hhc = layout.unpack(to_printed(theta_deg, opt_.convention) * kDeg);
   const auto r = solve(ctl, theta_deg);
   PlantEvaluation e;
   e.theta_deg = theta_deg;
@@ -107,7 +133,10 @@ control::PerturbationResult NonlinearPlant::transfer_exact(const Eigen::VectorXd
   ExactTransferInfo local;
   ExactTransferInfo& inf = info ? *info : local;
   auto t0 = Clock::now();
-  const response::Controls ctl = controls_at(theta_base_deg);
+  // Internally in the printed convention (the sensitivity inputs are those of Eqn 6.88); the
+  // columns are converted at the end: T_user = T_printed C with C = dtheta_printed/dtheta_user.
+  const Eigen::VectorXd base = to_printed(theta_base_deg, opt_.convention);
+  const response::Controls ctl = controls_at(base);
   const auto r = solve(ctl, theta_base_deg);
   control::PerturbationResult out;
   out.Z_base = measure_harmonics(hubloads::compute_hub_loads(case_, *model_, ctl, r), opt_.objective);
@@ -127,13 +156,14 @@ control::PerturbationResult NonlinearPlant::transfer_exact(const Eigen::VectorXd
     response::ResponseResult rp = r, rm = r;
     rp.y.c += h * s.dy[static_cast<std::size_t>(k)].c;
     rm.y.c -= h * s.dy[static_cast<std::size_t>(k)].c;
-    Eigen::VectorXd tp = theta_base_deg, tm = theta_base_deg;
+    Eigen::VectorXd tp = base, tm = base;
     tp(k) += h;
     tm(k) -= h;
     const Eigen::VectorXd Zp = measure_harmonics(hubloads::compute_hub_loads(case_, *model_, controls_at(tp), rp), opt_.objective);
     const Eigen::VectorXd Zm = measure_harmonics(hubloads::compute_hub_loads(case_, *model_, controls_at(tm), rm), opt_.objective);
     out.T.col(k) = (Zp - Zm) / (2.0 * h);
   }
+  out.T = out.T * to_printed(Eigen::VectorXd::Ones(6), opt_.convention).asDiagonal();
   inf.loads_s = since(t0);
   return out;
 }

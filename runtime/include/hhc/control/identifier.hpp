@@ -104,6 +104,9 @@ struct KalmanNoise {
   static KalmanNoise first_study();
   // Section 9.3, later study (controllers 1 and 4): V = W = W0 = 0.3e-7, P0 = 0.3e-5.
   static KalmanNoise later_study();
+  // Every variance (V, W0, WT, P0_Z0, P0_T) times s > 0: the same tuning in other units of Z and
+  // T (variances scale with the square of the unit; docs/validation-hhc.md "Kalman noise in our units").
+  KalmanNoise scaled(double s) const;
 };
 
 class KalmanIdentifier final : public Identifier {

@@ -51,7 +51,30 @@ class NotConverged : public std::runtime_error {
   Eigen::VectorXd theta_deg_;
 };
 
+// Sign convention of the HHC input harmonics (docs/validation-hhc.md section 1, "Convention").
+//  - printed: theta_HH of Eqn 6.88 exactly, theta_X = theta_XS sin(w psi) + theta_XC cos(w psi).
+//  - report:  theta_X = theta_XS sin(w psi) - theta_XC cos(w psi), the input the report's transfer
+//    matrices (Tables 8.1, 8.2) and phase statements (8.2, 11.x) correspond to: every 2x2 block then
+//    has the report's form [[a, b], [b, -a]], and a 1/3-deg input sin(4 psi - phi) (Eqn 8.1) maps by
+//    the coefficients of 6.91, which are written for sin(w psi + phi). The user-facing theta (commands,
+//    T, histories) is in the chosen convention; the model always receives the physical pitch.
+enum class HhcConvention { printed, report };
+HhcConvention parse_hhc_convention(const std::string& s);  // "printed" | "report"
+// The physical theta of Eqn 6.88 for a user theta in convention c (an involution: its own inverse).
+Eigen::VectorXd to_printed(const Eigen::VectorXd& theta, HhcConvention c);
+
+// A 2x2 block of T (one load's sine/cosine vs one channel's sine/cosine), split uniquely into a
+// rotation part [[p, q], [-q, p]] (a complex gain: what an N_b/rev input gives at N_b/rev when both
+// sides use the same sin/cos convention) and a reflection part [[r, s], [s, -r]] (the report's form).
+struct BlockParts {
+  double p = 0, q = 0, r = 0, s = 0;
+  double rotation() const;    // |(p, q)|
+  double reflection() const;  // |(r, s)|
+};
+BlockParts block_parts(const Eigen::MatrixXd& T, int load, int channel);
+
 struct PlantOptions {
+  HhcConvention convention = HhcConvention::printed;
   response::ModelOptions model;        // aerodynamics etc. of the response and hub-load models
   response::ResponseOptions response;  // harmonics, tolerance, Floquet ...
   Objective objective = Objective::shears;
@@ -60,7 +83,7 @@ struct PlantOptions {
 
 // Everything measured for one command theta.
 struct PlantEvaluation {
-  Eigen::VectorXd theta_deg;  // 6, Eqn 6.92 order, degrees
+  Eigen::VectorXd theta_deg;  // 6, Eqn 6.92 order, degrees, in PlantOptions::convention
   Eigen::VectorXd Z;          // measurement_size(objective)
   hubloads::HubLoads loads;   // hub loads (harmonics, peak-to-peak), root loads, CT, CP, CH
   std::vector<response::FloquetExponent> floquet;
