@@ -1,6 +1,7 @@
-// Response, Floquet and trim benchmarks (DESIGN.md section 6), measured side by side in one run:
+// Response, Floquet and hub-load benchmarks (DESIGN.md section 6), measured side by side in one run:
 // the soft-in-plane blade at mu = 0.3, unsteady aerodynamics, given controls, convergence norm 1e-6;
-// analytic vs finite-difference Jacobians (same kernels, same tolerances); full propulsive trim.
+// analytic vs finite-difference Jacobians (same kernels, same tolerances). The full trim is in
+// bench_trim.cpp, the HHC loop in bench_hhc.cpp; scripts/perf.sh runs them all.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -9,7 +10,6 @@
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/periodic.hpp"
 #include "hhc/structure/modes.hpp"
-#include "hhc/trim/full_trim.hpp"
 
 namespace {
 
@@ -66,27 +66,10 @@ void BM_HubLoads(benchmark::State& state) {
   }
 }
 
-void full_trim(benchmark::State& state, response::AeroModel aero) {
-  const auto& f = fixture();
-  trim::FullTrimOptions o;
-  o.model.aero = aero;
-  int evals = 0;
-  for (auto _ : state) {
-    auto r = trim::full_trim(f.c, f.b, 0.3, o);
-    if (!r.converged) state.SkipWithError("trim did not converge");
-    evals = r.response_evaluations;
-  }
-  state.counters["responses"] = evals;
-}
-void BM_FullTrim_Quasisteady(benchmark::State& s) { full_trim(s, response::AeroModel::quasisteady); }
-void BM_FullTrim_Unsteady(benchmark::State& s) { full_trim(s, response::AeroModel::unsteady); }
-
 }  // namespace
 
 BENCHMARK(BM_ResponseFloquet_Analytic)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_FD)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_Analytic_NoTable)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_HubLoads)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FullTrim_Quasisteady)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_FullTrim_Unsteady)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_MAIN();

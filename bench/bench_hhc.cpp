@@ -1,0 +1,124 @@
+// HHC benchmarks (DESIGN.md section 6: "transfer matrix + 5 closed-loop HHC iterations < 3 s";
+// docs/performance.md "HHC"; docs/validation-hhc.md section 6; scripts/perf.sh).
+//
+// One iteration is what `hhcsim hhc cases/soft_inplane.toml --mu 0.3 [--aero quasisteady]` computes
+// with the CLI defaults (fixed-gain controller, global mode, later-study noise, lambda 1, objective
+// shears, 5 iterations, the case's harmonics, response tolerance 1e-6), from the case already loaded:
+//   trim       full propulsive trim at mu = 0.3 (as trim_at in runtime/app/hhc.cpp)
+//   T          the initial transfer matrix, either
+//                Increments: baseline + 1/3-degree increments (section 8.4, transfer_matrix_increments)
+//                Exact:      from the sensitivity of the periodic solution (transfer_matrix_exact with the
+//                            CLI's load step 1e-3 deg, as `hhcsim hhc-open --exact`)
+//   loop       run_closed_loop given that T (as `hhcsim run` does): baseline (warm-started) + 5
+//              closed-loop responses with hub loads. Both variants share this loop; they differ in T only.
+//              (`hhcsim hhc --transfer increments` reuses the increments' baseline: one response fewer.)
+// Counters (averages per iteration, CPU ms of the process): trim_ms, transfer_ms (building the plant,
+// i.e. the modes at the trimmed collective, and T), loop_ms; responses
+// (converged periodic responses); the final N_b/rev peak-to-peak of the three hub shears in percent of
+// the baseline (vt_pct, lt_pct, ln_pct), so that the two T's are compared at their outcome too.
+#include <benchmark/benchmark.h>
+
+#include <time.h>
+
+#include <string>
+
+#include "hhc/case.hpp"
+#include "hhc/hhc/plant.hpp"
+#include "hhc/structure/modes.hpp"
+#include "hhc/trim/full_trim.hpp"
+
+namespace {
+
+using namespace hhc;
+
+// CPU time of the process in ms (the benchmarks are single-threaded): the split below is then
+// comparable with Google Benchmark's cpu_time on a machine shared with other jobs.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+double cpu_ms_since(double t0) { return cpu_now() - t0; }
+
+struct Fixture {
+  Case c = load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml");
+  Blade b = structure::apply_frequency_targets(c);
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+enum class Transfer { increments, exact };
+
+void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transfer) {
+  const auto& f = fixture();
+  constexpr double mu = 0.3;
+  double trim_ms = 0.0, transfer_ms = 0.0, loop_ms = 0.0, responses = 0.0;
+  double pct[3] = {0.0, 0.0, 0.0};
+  for (auto _ : state) {
+    double t0 = cpu_now();
+    trim::FullTrimOptions fo;
+    fo.model.aero = aero;
+    const auto t = trim::full_trim(f.c, f.b, mu, fo);
+    if (!t.converged) {
+      state.SkipWithError(("trim did not converge: " + t.failure).c_str());
+      return;
+    }
+    response::Controls ctl;
+    ctl.mu = mu, ctl.lambda = t.x.lambda, ctl.theta0 = t.x.theta0, ctl.theta1s = t.x.theta1s, ctl.theta1c = t.x.theta1c;
+    hhcloop::PlantOptions po;
+    po.model.aero = aero;
+    po.response.harmonics = f.c.discretization.harmonics;
+    po.response.tolerance = 1e-6;
+    po.objective = hhcloop::Objective::shears;
+    hhcloop::ClosedLoopOptions lo;  // the CLI defaults: fixed-gain, global, later noise, lambda 1
+    lo.controller = hhcloop::ControllerKind::fixed_gain;
+    lo.mode = control::Model::kGlobal;
+    lo.iterations = 5;
+    trim_ms += cpu_ms_since(t0);
+    try {
+      t0 = cpu_now();
+      hhcloop::NonlinearPlant plant(f.c, f.b, ctl, po);  // modes at the trimmed collective
+      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+      const control::PerturbationResult T0 = transfer == Transfer::increments
+                                                 ? hhcloop::transfer_matrix_increments(plant, zero, 1.0 / 3.0)
+                                                 : hhcloop::transfer_matrix_exact(plant, zero, 1e-3);
+      transfer_ms += cpu_ms_since(t0);
+      t0 = cpu_now();
+      const auto res = hhcloop::run_closed_loop(plant, lo, &T0.T);
+      loop_ms += cpu_ms_since(t0);
+      responses += plant.responses();
+      const auto& b0 = res.evaluations.front().loads;
+      const auto& bl = res.evaluations.back().loads;
+      for (std::size_t k = 0; k < 3; ++k) pct[k] = 100.0 * bl.hub[k].peak_to_peak / b0.hub[k].peak_to_peak;
+      benchmark::DoNotOptimize(res.T_initial.data());
+    } catch (const hhcloop::NotConverged& e) {
+      state.SkipWithError((std::string("response did not converge: ") + e.what()).c_str());
+      return;
+    }
+  }
+  using C = benchmark::Counter;
+  state.counters["trim_ms"] = C(trim_ms, C::kAvgIterations);
+  state.counters["transfer_ms"] = C(transfer_ms, C::kAvgIterations);
+  state.counters["loop_ms"] = C(loop_ms, C::kAvgIterations);
+  state.counters["responses"] = C(responses, C::kAvgIterations);
+  state.counters["vt_pct"] = pct[0];
+  state.counters["lt_pct"] = pct[1];
+  state.counters["ln_pct"] = pct[2];
+}
+
+void BM_HHC_Increments_Quasisteady(benchmark::State& s) { hhc_loop(s, response::AeroModel::quasisteady, Transfer::increments); }
+void BM_HHC_Exact_Quasisteady(benchmark::State& s) { hhc_loop(s, response::AeroModel::quasisteady, Transfer::exact); }
+void BM_HHC_Increments_Unsteady(benchmark::State& s) { hhc_loop(s, response::AeroModel::unsteady, Transfer::increments); }
+void BM_HHC_Exact_Unsteady(benchmark::State& s) { hhc_loop(s, response::AeroModel::unsteady, Transfer::exact); }
+
+}  // namespace
+
+// Fixed iteration counts: one iteration takes about a second, so the count is the repeat count.
+BENCHMARK(BM_HHC_Increments_Quasisteady)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_HHC_Exact_Quasisteady)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_HHC_Increments_Unsteady)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_HHC_Exact_Unsteady)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_MAIN();

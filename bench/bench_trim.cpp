@@ -1,0 +1,70 @@
+// Trim benchmarks (DESIGN.md section 6: "full propulsive trim < 1 s"; docs/performance.md "Trim";
+// scripts/perf.sh). What `hhcsim trim cases/soft_inplane.toml --mu 0.3 [--aero quasisteady]` runs,
+// with the CLI defaults (trim::FullTrimOptions{}, response::ModelOptions{} but the aerodynamics):
+//   FullTrim/<aero>   the full propulsive trim (section 3.3.3) at mu = 0.3 from the default start
+//   CaseSetup         load_case + structure::apply_frequency_targets (done once per command)
+// Counters: responses = converged responses of the reduced model per trim, residual = final scaled
+// residual norm. A trim that does not converge is reported as an error, never timed.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "hhc/case.hpp"
+#include "hhc/structure/modes.hpp"
+#include "hhc/trim/full_trim.hpp"
+
+namespace {
+
+using namespace hhc;
+
+std::string case_path() { return std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml"; }
+
+struct Fixture {
+  Case c = load_case(case_path());
+  Blade b = structure::apply_frequency_targets(c);
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+void full_trim(benchmark::State& state, response::AeroModel aero) {
+  const auto& f = fixture();
+  trim::FullTrimOptions o;  // the CLI's: reduced model 2 elements, 4 modes, 2 harmonics, tolerance 1e-6
+  o.model.aero = aero;
+  int evaluations = 0;
+  double residual = 0.0;
+  for (auto _ : state) {
+    const auto r = trim::full_trim(f.c, f.b, 0.3, o);
+    if (!r.converged) {
+      state.SkipWithError(("trim did not converge: " + r.failure).c_str());
+      return;
+    }
+    evaluations = r.response_evaluations;
+    residual = r.residual_norm;
+    benchmark::DoNotOptimize(r.x.theta0);
+  }
+  state.counters["responses"] = evaluations;
+  state.counters["residual"] = residual;
+}
+
+void BM_FullTrim_Quasisteady(benchmark::State& s) { full_trim(s, response::AeroModel::quasisteady); }
+void BM_FullTrim_Unsteady(benchmark::State& s) { full_trim(s, response::AeroModel::unsteady); }
+
+void BM_CaseSetup(benchmark::State& state) {
+  const std::string path = case_path();
+  for (auto _ : state) {
+    Case c = load_case(path);
+    Blade b = structure::apply_frequency_targets(c);
+    benchmark::DoNotOptimize(&b);
+    benchmark::ClobberMemory();
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_FullTrim_Quasisteady)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FullTrim_Unsteady)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_CaseSetup)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK_MAIN();
