@@ -47,11 +47,12 @@ using json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-constexpr double kHhcMu = 0.3;
 
 struct RunOptions {
   std::string case_file, out;
   bool quick = false, no_plots = false;
+  std::vector<double> mu = {0.0, 0.1, 0.2, 0.3, 0.4};  // trim and response sweep (chapter VII)
+  double hhc_mu = 0.3;                                 // the HHC study (chapters VIII-X; OH-6A: 0.253)
 };
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -487,7 +488,8 @@ int run_studies(const RunOptions& o) {
   if (ec || !fs::is_directory(o.out)) throw InputError(o.out, "--out", "a folder that can be created and written");
   const auto file = [&](const std::string& name) { return (fs::path(o.out) / name).string(); };
 
-  const std::vector<double> mus = o.quick ? std::vector<double>{0.3} : std::vector<double>{0.0, 0.1, 0.2, 0.3, 0.4};
+  const double hhc_mu = o.hhc_mu;
+  const std::vector<double> mus = o.quick ? std::vector<double>{hhc_mu} : o.mu;
   const std::vector<std::string> aeros =
       o.quick ? std::vector<std::string>{"quasisteady"} : std::vector<std::string>{"quasisteady", "unsteady"};
   const std::string hhc_aero = o.quick ? "quasisteady" : "unsteady";
@@ -560,12 +562,13 @@ int run_studies(const RunOptions& o) {
   all_converged = all_converged && resp_ok;
 
   // 4. HHC at mu = 0.3 (its trim: the full trim of study 2 with the HHC's aerodynamic model).
-  const TrimRow hhc_trim = std::find(aeros.begin(), aeros.end(), hhc_aero) != aeros.end()
-                               ? full_trim_of(kHhcMu, hhc_aero)
-                               : full_trim_row(c, blade, kHhcMu, hhc_aero);
+  const bool hhc_trim_done = std::find(aeros.begin(), aeros.end(), hhc_aero) != aeros.end() &&
+                             std::find(mus.begin(), mus.end(), hhc_mu) != mus.end();
+  const TrimRow hhc_trim = hhc_trim_done ? full_trim_of(hhc_mu, hhc_aero)
+                               : full_trim_row(c, blade, hhc_mu, hhc_aero);
   const HhcOutcome hhc = hhc_study(o, c, blade, hhc_trim, progress);
   write_file_atomically(file("hhc.json"), hhc.j.dump(2) + "\n");
-  json hs = {{"converged", hhc.converged}, {"files", {"hhc.json"}}, {"mu", kHhcMu}, {"aero", hhc_aero}};
+  json hs = {{"converged", hhc.converged}, {"files", {"hhc.json"}}, {"mu", hhc_mu}, {"aero", hhc_aero}};
   if (hhc.converged) {
     hs["T_max_abs"] = hhc.T_max;
     json pct;
@@ -606,7 +609,7 @@ int run_studies(const RunOptions& o) {
     }
     std::cout << fmt::format("  mu {:.1f} {:<11}  {}\n", r.mu, r.aero, cell(r.converged, v));
   }
-  std::cout << fmt::format("\nHHC at mu {:.1f} ({}): ", kHhcMu, hhc_aero);
+  std::cout << fmt::format("\nHHC at mu {:g} ({}): ", hhc_mu, hhc_aero);
   if (hhc.converged) {
     std::cout << fmt::format("max |T| {:.3e} per deg; cautious global, {} iterations: pp in % of baseline", hhc.T_max,
                              hhc.iterations);
@@ -632,7 +635,12 @@ void register_run(CLI::App& app, Action& action) {
   CLI::App* s = app.add_subcommand("run", "the report's studies of one rotor: modes, trim, response, hub loads, HHC");
   s->add_option("case", o->case_file, "case file (TOML)")->required();
   s->add_option("--out", o->out, "output folder (created)")->required();
-  s->add_flag("--quick", o->quick, "only mu = 0.3 and quasisteady aerodynamics");
+  s->add_flag("--quick", o->quick, "only mu = --hhc-mu and quasisteady aerodynamics");
+  s->add_option("--mu", o->mu, "advance ratios of the trim and response sweep (default 0 0.1 0.2 0.3 0.4)")
+      ->expected(1, 20)
+      ->check(CLI::Range(0.0, 0.99));
+  s->add_option("--hhc-mu", o->hhc_mu, "advance ratio of the HHC study (report: 0.3; OH-6A, chapter XI: 0.253)")
+      ->check(CLI::Range(0.0, 0.99));
   s->add_flag("--no-plots", o->no_plots, "do not run scripts/plot_run.py");
   s->callback([o, &action]() { action = [o]() { return run_studies(*o); }; });
 }
