@@ -241,6 +241,34 @@ TEST(hhcOpenLoop, LinearInThetaCcToThreeDegrees) {
   RecordProperty("worst_deviation_over_range", std::to_string(worst));
 }
 
+TEST(hhcClosedLoop, CautiousGlobalWithTheReportsNoiseInOurUnits) {
+  // Section 9.3: "With quasisteady aerodynamics the difference in control sequence between the
+  // deterministic and cautious controllers was relatively small". The report's Kalman variances are
+  // numbers in its units of Z and T; in ours (T ~ 0.057x the report's, k^2 = 3.20e-3 from
+  // ||T||_F of Table 8.1 vs ours, docs/validation-hhc.md section 3) the cautious global loop
+  // converges like the deterministic one (measured 0.01 / 0.09 / 0.05% of baseline at iteration
+  // 2; asserted < 0.5%). Taken as raw numbers the caution term dominates and the loop is slow
+  // (measured lateral 8% at iteration 2; asserted > 2%).
+  const auto f = trimmed_soft_inplane(hhc::response::AeroModel::quasisteady, 0.3);
+  const auto run = [&](const hhc::control::KalmanNoise& noise) {
+    NonlinearPlant plant(f.c, f.blade, f.trimmed, options(hhc::response::AeroModel::quasisteady, f.c));
+    hhc::hhcloop::ClosedLoopOptions o;
+    o.controller = hhc::hhcloop::ControllerKind::cautious;
+    o.mode = hhc::control::Model::kGlobal;
+    o.iterations = 2;
+    o.noise = noise;
+    const auto res = hhc::hhcloop::run_closed_loop(plant, o);
+    std::vector<double> pct;
+    for (std::size_t s = 0; s < 3; ++s)
+      pct.push_back(100.0 * res.evaluations[2].loads.hub[s].peak_to_peak / res.evaluations[0].loads.hub[s].peak_to_peak);
+    return pct;
+  };
+  const auto scaled = run(hhc::control::KalmanNoise::later_study().scaled(3.20e-3));
+  const auto raw = run(hhc::control::KalmanNoise::later_study());
+  for (int s = 0; s < 3; ++s) EXPECT_LT(scaled[static_cast<std::size_t>(s)], 0.5) << "shear " << s;
+  EXPECT_GT(raw[1], 2.0);
+}
+
 TEST(hhcClosedLoop, FixedGainQuasisteadyReducesShears) {
   // Section 9.2: fixed gain (T frozen at the 1/3-degree baseline matrix, Eqn 9.1 with the sign of
   // docs/hhc.md 4.3), soft-in-plane, mu = 0.3, quasisteady aerodynamics: "the peak-to-peak values
