@@ -7,6 +7,9 @@ Writes (each through a temporary name, renamed when complete):
   DIR/trim.png       theta0, theta1s, theta1c (deg), lambda, alpha (deg) vs mu, full and flap trim
   DIR/stability.png  Floquet real parts (per rev) vs mu, one series per generalized coordinate
   DIR/hubloads.png   N_b/rev peak-to-peak of the six hub loads (/ I_b), C_T and C_P vs mu
+  DIR/phase.png      peak-to-peak shears (% of baseline) vs HHC phase, per channel (section 8.2)
+  DIR/linearity.png  N_b/rev shear harmonics vs theta_cc from -1/3 to 3 deg (section 8.3)
+  DIR/loops.png      closed loops: shears (% of baseline) and HHC angles vs iteration (chapter IX)
 Points that did not converge (converged = false) are left out. Exit 4 when matplotlib is missing.
 """
 import csv
@@ -100,6 +103,79 @@ def plot_hubloads(folder):
     save(fig, folder, "hubloads.png")
 
 
+def plot_phase(folder):
+    rs = rows(folder, "phase.csv")
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2), sharey=True)
+    channels = {"0": "collective", "1": "lateral (cos psi)", "2": "longitudinal (sin psi)"}
+    for a, (ch, name) in zip(ax, channels.items()):
+        for aero in sorted({r["aero"] for r in rs}):
+            s = [r for r in rs if r["channel"] == ch and r["aero"] == aero]
+            ph = [float(r["phase_deg"]) for r in s]
+            for h, ls in zip(HUB[:3], ["-", "--", ":"]):
+                a.plot(ph, [float(r["pct_" + h]) for r in s], ls, marker="o", label=f"{h.replace('_', ' ')} ({aero})")
+        a.axhline(100.0, color="k", lw=0.8)
+        a.set_title(f"1/3 deg sin(4 psi - phi), {name} channel", fontsize=9)
+        a.set_xlabel("HHC phase phi (deg), printed convention")
+        a.set_xticks([0, 90, 180, 270, 360])
+        a.grid(True, alpha=0.3)
+    ax[0].set_ylabel("N_b/rev peak-to-peak, % of baseline")
+    ax[0].legend(fontsize=7)
+    save(fig, folder, "phase.png")
+
+
+def plot_linearity(folder):
+    rs = rows(folder, "linearity.csv")
+    names = ["s_vt_s4", "s_vt_c4", "s_lt_s4", "s_lt_c4", "s_ln_s4", "s_ln_c4"]
+    fig, ax = plt.subplots(2, 3, figsize=(13, 6.5))
+    for aero in sorted({r["aero"] for r in rs}):
+        s = [r for r in rs if r["aero"] == aero]
+        x = [float(r["theta_cc_deg"]) for r in s]
+        for a, n in zip(ax.T.flat, names):
+            a.plot(x, [float(r[n]) for r in s], marker="o", label=aero)
+            a.set_title(n + " (/ I_b)", fontsize=9)
+    for a in ax.flat:
+        a.set_xlabel("theta_cc (deg)")
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7)
+    save(fig, folder, "linearity.png")
+
+
+def plot_loops(folder):
+    rs = rows(folder, "loops.csv")
+    loops = {}
+    for r in rs:
+        loops.setdefault((r["aero"], r["controller"]), []).append(r)
+    try:
+        import json
+        with open(os.path.join(folder, "hhc.json")) as f:
+            h = json.load(f)
+        if h.get("converged"):
+            cl = h["closed_loop"]
+            base = cl["iterations"][0]["peak_to_peak"]
+            key = (h["aero"], cl["controller"] + " " + cl["mode"])
+            loops[key] = [dict({"iteration": str(e["index"])},
+                               **{"pct_" + k: str(100.0 * e["peak_to_peak"][k] / base[k]) for k in HUB},
+                               **{n: str(v) for n, v in zip(["theta_0s", "theta_0c", "theta_cs", "theta_cc",
+                                                             "theta_ss", "theta_sc"], e["theta_deg"])})
+                          for e in cl["iterations"]]
+    except (OSError, KeyError, ValueError):
+        pass
+    fig, ax = plt.subplots(1, 4, figsize=(17, 4.2))
+    for (aero, ctl), s in sorted(loops.items()):
+        it = [int(r["iteration"]) for r in s]
+        for a, h in zip(ax[:3], HUB[:3]):
+            a.semilogy(it, [max(float(r["pct_" + h]), 1e-6) for r in s], marker="o", label=f"{ctl} ({aero})")
+            a.set_title(h.replace("_", " ") + ": peak-to-peak, % of baseline", fontsize=9)
+        ax[3].plot(it, [max(abs(float(r[n])) for n in ["theta_0s", "theta_0c", "theta_cs", "theta_cc", "theta_ss",
+                                                         "theta_sc"]) for r in s], marker="o", label=f"{ctl} ({aero})")
+    ax[3].set_title("largest HHC harmonic (deg)", fontsize=9)
+    for a in ax:
+        a.set_xlabel("iteration")
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7)
+    save(fig, folder, "loops.png")
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -107,6 +183,9 @@ def main():
     plot_trim(folder)
     plot_stability(folder)
     plot_hubloads(folder)
+    plot_phase(folder)
+    plot_linearity(folder)
+    plot_loops(folder)
 
 
 if __name__ == "__main__":

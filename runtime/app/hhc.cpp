@@ -33,7 +33,7 @@ struct HhcOptions {
   int step_iterations = 5;
   double lambda = 1.0, max_amplitude = 0.0;
   std::string noise = "later";
-  double noise_scale = 1.0;  // multiplies every Kalman variance (units of Z^2)
+  std::string noise_scale = "1";  // multiplies every Kalman variance (units of Z^2), or "auto"
   std::string transfer = "increments";  // increments | central (the initial T)
   double central_step = 0.02;
   bool json = false, timing = false, verbose = false;
@@ -165,9 +165,25 @@ nlohmann::ordered_json response_failure(const hhcloop::NotConverged& e) {
           {"last_iterate", {{"label", "HHC command whose response did NOT converge"}, {"theta_deg", vec(e.theta_deg())}}}};
 }
 
+// --noise-scale: a finite number > 0, or "auto" (returned as 0: ClosedLoopOptions::noise_in_report_units).
+double parse_noise_scale(const std::string& v) {
+  if (v == "auto") return 0.0;
+  double s = 0.0;
+  std::size_t used = 0;
+  try {
+    s = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != v.size() || !std::isfinite(s) || !(s > 0.0))
+    throw InputError("(command line)", "--noise-scale", "a finite number > 0 or auto, got '" + v + "'");
+  return s;
+}
+
 int run_hhc(const HhcOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const hhcloop::ControllerKind kind = hhcloop::parse_controller(o.controller);  // InputError -> exit 2
+  const double noise_scale = parse_noise_scale(o.noise_scale);                   // 0: auto
   Case c = load_case(o.case_file);
   const Blade blade = structure::apply_frequency_targets(c);
   response::Controls ctl;
@@ -179,8 +195,11 @@ int run_hhc(const HhcOptions& o) {
   lo.controller = kind;
   lo.mode = o.mode == "local" ? control::Model::kLocal : control::Model::kGlobal;
   lo.iterations = o.iterations;
-  lo.noise = (o.noise == "first" ? control::KalmanNoise::first_study() : control::KalmanNoise::later_study())
-                 .scaled(o.noise_scale);
+  lo.noise = o.noise == "first" ? control::KalmanNoise::first_study() : control::KalmanNoise::later_study();
+  if (noise_scale > 0.0)
+    lo.noise = lo.noise.scaled(noise_scale);
+  else
+    lo.noise_in_report_units = true;
   lo.lambda = o.lambda;
   lo.max_amplitude_deg = o.max_amplitude;
   const auto znames = hhcloop::measurement_names(plant.options().objective);
@@ -228,6 +247,7 @@ int run_hhc(const HhcOptions& o) {
   j["trim"] = trim_j;
   j["measurement_names"] = znames;
   j["T_initial"] = matrix_json(res.T_initial);
+  j["noise_scale_applied"] = res.noise_scale;
   nlohmann::ordered_json its = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < res.evaluations.size(); ++i) {
     nlohmann::ordered_json e = eval_json(res.evaluations[i]);
@@ -435,8 +455,8 @@ void register_hhc(CLI::App& app, Action& action) {
   h->add_option("--lambda", ho->lambda, "lambda_c / lambda_D of cautious / dual control")->check(CLI::PositiveNumber);
   h->add_option("--noise", ho->noise, "Kalman noise of section 9.3: later (default) | first")->check(CLI::IsMember({"later", "first"}));
   h->add_option("--noise-scale", ho->noise_scale,
-                "multiply every Kalman variance by this (the report's values in other units of Z, T)")
-      ->check(CLI::PositiveNumber);
+                "multiply every Kalman variance by this number (the report's values in other units of Z, T); "
+                "auto: by (||T|| / ||T of Table 8.1 or 8.2||)^2");
   h->add_option("--max-amplitude-deg", ho->max_amplitude, "limit each HHC channel amplitude (0: none)")->check(CLI::NonNegativeNumber);
   h->add_option("--transfer", ho->transfer, "initial T: increments (1/3 deg, section 8.4) | central")
       ->check(CLI::IsMember({"increments", "central"}));

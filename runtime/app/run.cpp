@@ -8,7 +8,10 @@
 //   4. hhc.json at mu = 0.3: the transfer matrix by 1/3-degree increments (`hhc-open --study
 //      transfer`) and a 5-iteration cautious global closed loop (`hhc --controller cautious --mode
 //      global`; started from that transfer matrix instead of recomputing the same increments);
-//   5. trim.png, stability.png, hubloads.png by scripts/plot_run.py (/usr/bin/python3 + matplotlib).
+//   4b. for each aerodynamic model at the HHC advance ratio: phase.csv (8.2), linearity.csv (8.3),
+//      loops.csv (fixed gain, 9.2; with the cautious loop of hhc.json), hhc_open_loop.json (T, loops);
+//   5. trim.png, stability.png, hubloads.png, phase.png, linearity.png, loops.png by
+//      scripts/plot_run.py (/usr/bin/python3 + matplotlib).
 // summary.json records every study with `converged`; a study that does not converge is listed as not
 // converged (no values) and the command exits 3 at the end. A bad case file exits 2 before anything
 // is written. --quick: mu = 0.3 and quasisteady only.
@@ -360,6 +363,7 @@ HhcOutcome hhc_study(const RunOptions& o, const Case& c, const Blade& blade, con
     lo.controller = hhcloop::ControllerKind::cautious;
     lo.mode = control::Model::kGlobal;
     lo.iterations = 5;
+    lo.noise_in_report_units = true;  // the report's variances in our units (docs/validation-hhc.md 3)
     const auto res = hhcloop::run_closed_loop(plant, lo, &inc.T);
     h.converged = true;
     h.j["converged"] = true;
@@ -397,6 +401,7 @@ HhcOutcome hhc_study(const RunOptions& o, const Case& c, const Blade& blade, con
                           {"mode", "global"},
                           {"objective", "shears"},
                           {"noise", "later"},
+                          {"noise_scale_applied", res.noise_scale},
                           {"lambda", lo.lambda},
                           {"T_initial", "transfer.T"},
                           {"iterations", its},
@@ -413,6 +418,87 @@ HhcOutcome hhc_study(const RunOptions& o, const Case& c, const Blade& blade, con
   }
   progress.done(h.converged);
   return h;
+}
+
+// ------------------------------------------------------------------------------------------------
+// 4b. Open loop (chapter VIII) and the fixed-gain loop (section 9.2) for one aerodynamic model at the
+// HHC advance ratio: phase sweep (8.2, 1/3 deg sin(4 psi - phi), 90-degree steps as the report),
+// linearity in theta_cc from -1/3 to 3 deg (8.3), T by 1/3-degree increments (8.4) and five
+// fixed-gain iterations (Eqn 9.1 corrected, docs/hhc.md 4.3).
+
+struct OpenLoopOutcome {
+  bool converged = false;
+  json j;
+  std::string phase_csv, linearity_csv, loops_csv;  // rows without header
+};
+
+OpenLoopOutcome open_loop_study(const RunOptions& o, const Case& c, const Blade& blade, const TrimRow& t,
+                                Progress& progress) {
+  OpenLoopOutcome r;
+  r.j = {{"mu", t.mu}, {"aero", t.aero}};
+  progress.start(fmt::format("HHC open loop + fixed gain at mu {:g} ({})", t.mu, t.aero));
+  if (!t.converged) {
+    r.j["converged"] = false;
+    r.j["diagnostics"] = {{"stage", "trim"}, {"failure", t.failure}};
+    progress.done(false);
+    return r;
+  }
+  (void)o;
+  response::Controls ctl;
+  ctl.mu = t.mu, ctl.lambda = t.x.lambda, ctl.theta0 = t.x.theta0, ctl.theta1s = t.x.theta1s, ctl.theta1c = t.x.theta1c;
+  hhcloop::PlantOptions po;
+  po.model = model_options(t.aero);
+  po.response.harmonics = c.discretization.harmonics;
+  po.objective = hhcloop::Objective::shears;
+  hhcloop::NonlinearPlant plant(c, blade, ctl, po);
+  try {
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+    const auto base = plant.evaluate(zero);
+    const std::vector<double> phases = {0.0, 90.0, 180.0, 270.0, 360.0};
+    for (int ch = 0; ch < 3; ++ch)
+      for (const auto& p : hhcloop::phase_sweep(plant, ch, 1.0 / 3.0, phases)) {
+        r.phase_csv += fmt::format("{},{},{}", t.aero, ch, p.phase_deg);
+        for (std::size_t k = 0; k < 6; ++k)
+          r.phase_csv += fmt::format(",{:.10g},{:.6g}", p.eval.loads.hub[k].peak_to_peak,
+                                     100.0 * p.eval.loads.hub[k].peak_to_peak / base.loads.hub[k].peak_to_peak);
+        r.phase_csv += "\n";
+      }
+    std::vector<double> amps;
+    for (int k = -1; k <= 9; k += 2) amps.push_back(k / 3.0);
+    for (const auto& e : hhcloop::amplitude_sweep(plant, 3, amps)) {
+      r.linearity_csv += fmt::format("{},{:.6g}", t.aero, e.theta_deg(3));
+      for (Eigen::Index k = 0; k < 6; ++k) r.linearity_csv += fmt::format(",{:.10g}", e.Z(k));
+      for (std::size_t k = 0; k < 3; ++k) r.linearity_csv += fmt::format(",{:.10g}", e.loads.hub[k].peak_to_peak);
+      r.linearity_csv += "\n";
+    }
+    hhcloop::ClosedLoopOptions lo;
+    lo.controller = hhcloop::ControllerKind::fixed_gain;
+    lo.iterations = 5;
+    const auto res = hhcloop::run_closed_loop(plant, lo);
+    const auto& b0 = res.evaluations.front().loads;
+    json its = json::array();
+    for (std::size_t i = 0; i < res.evaluations.size(); ++i) {
+      const auto& e = res.evaluations[i];
+      r.loops_csv += fmt::format("{},fixed-gain,{}", t.aero, i);
+      for (std::size_t k = 0; k < 6; ++k) r.loops_csv += fmt::format(",{:.6g}", 100.0 * e.loads.hub[k].peak_to_peak / b0.hub[k].peak_to_peak);
+      for (Eigen::Index k = 0; k < 6; ++k) r.loops_csv += fmt::format(",{:.6g}", e.theta_deg(k));
+      r.loops_csv += "\n";
+      its.push_back({{"index", i}, {"theta_deg", vec(e.theta_deg)}, {"Z", vec(e.Z)}});
+    }
+    r.j["T_increments"] = matrix_json(res.T_initial);
+    r.j["fixed_gain"] = {{"iterations", its}};
+    r.j["responses"] = plant.responses();
+    r.j["converged"] = true;
+    r.converged = true;
+  } catch (const hhcloop::NotConverged& e) {
+    r.j["converged"] = false;
+    r.j["diagnostics"] = {{"stage", "response"}, {"failure", e.what()}, {"residual_history", e.residual_history()},
+                          {"last_iterate", {{"label", "HHC command whose response did NOT converge"},
+                                            {"theta_deg", vec(e.theta_deg())}}}};
+    r.phase_csv.clear(), r.linearity_csv.clear(), r.loops_csv.clear();
+  }
+  progress.done(r.converged);
+  return r;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -462,7 +548,8 @@ json make_figures(const RunOptions& o, Progress& progress) {
     } else {
       const int rc = run_python(script, o.out);
       if (rc == 0) {
-        f = {{"status", "written"}, {"files", {"trim.png", "stability.png", "hubloads.png"}}};
+        f = {{"status", "written"},
+             {"files", {"trim.png", "stability.png", "hubloads.png", "phase.png", "linearity.png", "loops.png"}}};
       } else if (rc == 4) {
         f = {{"status", "skipped"}, {"reason", "matplotlib is not installed for /usr/bin/python3"}};
       } else {
@@ -481,8 +568,10 @@ std::string cell(bool converged, const std::string& s) { return converged ? s : 
 
 int run_studies(const RunOptions& o) {
   const auto t_start = Clock::now();
-  // Bad input first (exit 2, nothing written).
+  // Bad input first (exit 2, nothing written): the case and its frequency targets.
   Case c = load_case(o.case_file);
+  std::vector<std::string> notes;
+  const Blade blade = structure::apply_frequency_targets(c, &notes);
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec || !fs::is_directory(o.out)) throw InputError(o.out, "--out", "a folder that can be created and written");
@@ -494,7 +583,7 @@ int run_studies(const RunOptions& o) {
       o.quick ? std::vector<std::string>{"quasisteady"} : std::vector<std::string>{"quasisteady", "unsteady"};
   const std::string hhc_aero = o.quick ? "quasisteady" : "unsteady";
   const int n_mu = static_cast<int>(mus.size()), n_aero = static_cast<int>(aeros.size());
-  Progress progress(1 + n_mu * (n_aero + 1) + n_mu * n_aero + 1 + 1);
+  Progress progress(1 + n_mu * (n_aero + 1) + n_mu * n_aero + 1 + n_aero + 1);
   json summary;
   summary["case"] = o.case_file;
   summary["quick"] = o.quick;
@@ -504,8 +593,6 @@ int run_studies(const RunOptions& o) {
 
   // 1. Modes.
   progress.start("modes");
-  std::vector<std::string> notes;
-  const Blade blade = structure::apply_frequency_targets(c, &notes);
   const structure::ModeSet modes =
       structure::compute_modes(blade, c.discretization.elements, c.discretization.modes, c.collective);
   std::string modes_csv;
@@ -580,6 +667,35 @@ int run_studies(const RunOptions& o) {
   }
   summary["studies"]["hhc"] = hs;
   all_converged = all_converged && hhc.converged;
+
+  // 4b. Open loop and fixed gain for each aerodynamic model at the HHC advance ratio.
+  {
+    std::string phase = "aero,channel,phase_deg";
+    for (int k = 0; k < 6; ++k) phase += fmt::format(",pp_{0},pct_{0}", hubloads::hub_name(k));
+    phase += "\n";
+    std::string lin = "aero,theta_cc_deg,s_vt_s4,s_vt_c4,s_lt_s4,s_lt_c4,s_ln_s4,s_ln_c4,pp_vertical,pp_lateral,pp_longitudinal\n";
+    std::string loops = "aero,controller,iteration";
+    for (int k = 0; k < 6; ++k) loops += fmt::format(",pct_{}", hubloads::hub_name(k));
+    loops += ",theta_0s,theta_0c,theta_cs,theta_cc,theta_ss,theta_sc\n";
+    json oj = json::array();
+    bool ok = true;
+    for (const auto& aero : aeros) {
+      const bool done = std::find(mus.begin(), mus.end(), hhc_mu) != mus.end();
+      const TrimRow tr = done ? full_trim_of(hhc_mu, aero) : full_trim_row(c, blade, hhc_mu, aero);
+      const OpenLoopOutcome ol = open_loop_study(o, c, blade, tr, progress);
+      phase += ol.phase_csv, lin += ol.linearity_csv, loops += ol.loops_csv;
+      oj.push_back(ol.j);
+      ok = ok && ol.converged;
+    }
+    write_file_atomically(file("hhc_open_loop.json"), oj.dump(2) + "\n");
+    write_file_atomically(file("phase.csv"), phase);
+    write_file_atomically(file("linearity.csv"), lin);
+    write_file_atomically(file("loops.csv"), loops);
+    summary["studies"]["hhc_open_loop"] = {
+        {"converged", ok}, {"mu", hhc_mu}, {"aero", aeros},
+        {"files", {"hhc_open_loop.json", "phase.csv", "linearity.csv", "loops.csv"}}};
+    all_converged = all_converged && ok;
+  }
 
   // 5. Figures.
   summary["figures"] = make_figures(o, progress);

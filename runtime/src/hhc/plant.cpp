@@ -310,6 +310,16 @@ struct RecordingPlant {
 
 }  // namespace
 
+double report_noise_scale(const Eigen::MatrixXd& T, response::AeroModel aero) {
+  if (T.rows() < 6 || T.cols() != 6 || !T.allFinite())
+    throw std::invalid_argument("report_noise_scale: T must be finite with at least 6 rows and 6 columns");
+  constexpr double kTable81 = 0.7131245790742178;  // ||Table 8.1||_F, quasisteady
+  constexpr double kTable82 = 0.674172975139274;   // ||Table 8.2||_F, unsteady
+  const double k = T.topRows(6).norm() / (aero == response::AeroModel::quasisteady ? kTable81 : kTable82);
+  if (!(k > 0.0)) throw std::invalid_argument("report_noise_scale: T is zero");
+  return k * k;
+}
+
 ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions& o, const Eigen::MatrixXd* T_initial) {
   ClosedLoopResult res;
   plant.clear_history();
@@ -326,7 +336,12 @@ ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions&
     baseline = plant.history()[0];
     res.increments.assign(plant.history().begin() + 1, plant.history().end());
   }
-  res.setup = make_control(o, res.Z_baseline, res.T_initial);
+  ClosedLoopOptions oo = o;
+  if (o.noise_in_report_units) {
+    res.noise_scale = report_noise_scale(res.T_initial, plant.options().model.aero);
+    oo.noise = o.noise.scaled(res.noise_scale);
+  }
+  res.setup = make_control(oo, res.Z_baseline, res.T_initial);
   control::HhcLoop loop(*res.setup.identifier, *res.setup.controller,
                         loop_options(o, static_cast<int>(res.T_initial.rows()), 6));
   RecordingPlant rp{&plant, &res.evaluations, &baseline};

@@ -208,7 +208,16 @@ struct ClosedLoopOptions {
   double lambda = 1.0;   // lambda_c / lambda_D of the cautious / dual controllers
   double lms_Ks = 0.3;   // section 9.3
   double max_amplitude_deg = 0.0;  // > 0: amplitude limit per channel (scale channel)
+  // Carry `noise` (the report's numbers) into the units of this plant: every variance times
+  // report_noise_scale(T_initial, aero) (docs/validation-hhc.md section 3).
+  bool noise_in_report_units = false;
 };
+
+// k^2 with k = ||T_shears||_F / ||T_report||_F, T_shears the six shear rows of T (per degree, our
+// normalization) and T_report Table 8.1 (quasisteady, ||.||_F = 0.7131246) or Table 8.2 (unsteady
+// and typical section, 0.6741730): the factor that carries the report's Kalman variances (section
+// 9.3, numbers in the units of its Z and T) into ours, as KalmanNoise::scaled(k^2).
+double report_noise_scale(const Eigen::MatrixXd& T, response::AeroModel aero);
 
 // The identifier + controller pair of a closed loop, built from the initial T and Z0.
 struct ControlSetup {
@@ -224,6 +233,7 @@ struct ClosedLoopResult {
   std::vector<PlantEvaluation> evaluations;       // one per record (same order)
   std::vector<PlantEvaluation> increments;        // the 6 responses of the initial T
   ControlSetup setup;                             // identifier + controller, for continue_loop
+  double noise_scale = 1.0;                       // factor applied to the Kalman variances
 };
 
 // Baseline response, T by 1/3-degree increments (section 8.4) and `iterations` closed-loop steps.
