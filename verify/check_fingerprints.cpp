@@ -104,18 +104,25 @@ std::vector<Check> check_fingerprints(const Options& o, bool update) {
     c.name = "fingerprints:" + p.name;
     const json now = fingerprint(p);
     const std::string file = dir + "/" + p.name + ".json";
-    if (update) {
+    // --update rewrites only the kernels whose fingerprints moved (or are missing): an unchanged
+    // derivation leaves its file byte-identical, so the diff shows what changed.
+    const auto write_now = [&]() {
       const std::string tmp = file + ".tmp";
       std::ofstream f(tmp);
       f << now.dump(2) << "\n";
       f.close();
       std::filesystem::rename(tmp, file);
+      c = Check{};
+      c.name = "fingerprints:" + p.name;
       c.passed = true;
       c.extra["written"] = file;
+    };
+    std::ifstream f(file);
+    if (!f && update) {
+      write_now();
       out.push_back(c);
       continue;
     }
-    std::ifstream f(file);
     if (!f) {
       c.extra["error"] = "no committed fingerprint " + file +
                          ": run `hhc-verify fingerprints --update` and commit verify/fingerprints/ "
@@ -127,7 +134,12 @@ std::vector<Check> check_fingerprints(const Options& o, bool update) {
     try {
       ref = json::parse(f);
     } catch (const json::parse_error& e) {
-      c.extra["error"] = file + ": malformed JSON: " + e.what();
+      if (update) {
+        f.close();
+        write_now();
+      } else {
+        c.extra["error"] = file + ": malformed JSON: " + e.what();
+      }
       out.push_back(c);
       continue;
     }
@@ -178,6 +190,12 @@ std::vector<Check> check_fingerprints(const Options& o, bool update) {
     c.extra["tolerance"] = tol;
     if (!worst_entry.empty()) c.extra["worst_entry"] = worst_entry;
     if (!structure.empty()) c.extra["structure_changed"] = structure;
+    if (update) {
+      if (c.passed) c.extra["unchanged"] = file;
+      else write_now();
+      out.push_back(c);
+      continue;
+    }
     if (!c.passed)
       c.extra["how_to_update"] =
           "the derivation of " + p.name + " changed its values: if intended, run `hhc-verify fingerprints --update` "
