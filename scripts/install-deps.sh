@@ -13,6 +13,7 @@ PKGS=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev libkainjow-mustache-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
+  gcovr                                        # scripts/fuzz_coverage.sh
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -94,6 +95,51 @@ HingeRestraint hinge(TableReader& root, const std::string& key, bool tuned) {
   return h;
 }
 
+// Magnitudes in the report's units (after the in-lbf-s conversion): finite, and within the range in
+// which the structural eigenproblem stays well posed in double precision. The stiffness bounds are
+// the bracket the frequency tuning searches (structure/modes.cpp); m/m0 is O(1) by its definition.
+void check_scaled(const Case& c, const std::string& file, bool dim) {
+  const std::string scaled = dim ? " after the in-lbf-s conversion" : "";
+  auto range = [&](const std::string& key, double v, double lo, double hi, const std::string& meaning) {
+    if (!(std::isfinite(v) && v >= lo && v <= hi)) {
+      throw InputError(file, key, fmt::format("{} in [{:g}, {:g}]{} (got {:g}{})", meaning, lo, hi,
+                                              dim ? " in the report's nondimensional units" : "", v, scaled));
+    }
+  };
+  const BladeProperties& p = c.blade.properties;
+  auto dist = [&](const std::string& key, const Distribution& dd, double lo, double hi, const std::string& meaning) {
+    for (double v : dd.value) range("blade.properties." + key, v, lo, hi, meaning);
+  };
+  // Values solved for by the frequency tuning hold placeholders here: not checked.
+  auto solved = [](const std::optional<FrequencyTarget>& t, TuneBy by) { return t && t->by == by; };
+  dist("mass", p.mass, 1e-6, 1e6, "a mass per length m/m0");
+  if (!solved(c.targets.lag, TuneBy::stiffness)) {
+    dist("lag_stiffness", p.lag_stiffness, 1e-8, 1e12, "a stiffness E I2/(m0 Omega^2 l^4)");
+  }
+  if (!solved(c.targets.flap, TuneBy::stiffness)) {
+    dist("flap_stiffness", p.flap_stiffness, 1e-8, 1e12, "a stiffness E I3/(m0 Omega^2 l^4)");
+  }
+  if (!solved(c.targets.torsion, TuneBy::stiffness)) {
+    dist("torsion_stiffness", p.torsion_stiffness, 1e-8, 1e12, "a stiffness GJ/(m0 Omega^2 l^4)");
+  }
+  const RootCondition& r = c.blade.root;
+  range("blade.root.flap_hinge.spring", r.flap_hinge.spring, 0.0, 1e12, "a hinge spring K/(m0 Omega^2 l^3)");
+  range("blade.root.flap_hinge.damper", r.flap_hinge.damper, 0.0, 1e12, "a hinge damper C/(m0 Omega l^3)");
+  range("blade.root.lag_hinge.spring", r.lag_hinge.spring, 0.0, 1e12, "a hinge spring K/(m0 Omega^2 l^3)");
+  range("blade.root.lag_hinge.damper", r.lag_hinge.damper, 0.0, 1e12, "a hinge damper C/(m0 Omega l^3)");
+  if (r.pitch_spring && !solved(c.targets.torsion, TuneBy::pitch_spring)) range("blade.root.pitch.spring", *r.pitch_spring, 1e-12, 1e12, "a pitch spring K/(m0 Omega^2 l^3)");
+  range("blade.root.pitch.damper", r.pitch_damper, 0.0, 1e12, "a pitch damper C/(m0 Omega l^3)");
+  range("blade.damping.lag", c.blade.damping_lag, 0.0, 1e12, "a structural damping");
+  range("blade.damping.flap", c.blade.damping_flap, 0.0, 1e12, "a structural damping");
+  range("blade.damping.torsion", c.blade.damping_torsion, 0.0, 1e12, "a structural damping");
+  if (dim) {
+    range("blade.chord", c.blade.chord_over_R, 1e-12, 1.0, "a chord c/R");
+    range("rotor.gross_weight", c.rotor.weight_coefficient, 0.0, 1e12, "a weight coefficient C_W");
+    range("rotor.flat_plate_area", c.rotor.fuselage_drag_area, 0.0, 1e12, "a drag area f/A");
+    range("rotor.fuselage_offset", c.rotor.fuselage_offset, -1e12, 1e12, "an offset h/R");
+  }
+}
+
 }  // namespace
 
 Case parse_case(const std::string& text, const std::string& file) {
@@ -127,6 +173,9 @@ Case parse_case(const std::string& text, const std::string& file) {
     c.rotor.lift_curve_slope = positive(*r, "lift_curve_slope", "lift-curve slope a, per rad");
     c.rotor.cd0 = nonnegative_required(*r, "cd0", "profile drag coefficient C_d0");
     if (dim) {
+      for (const char* k : {"weight_coefficient", "fuselage_drag_area"}) {
+        if (r->has(k)) r->fail(k, "no nondimensional key in an in-lbf-s case (gross_weight, lbf; flat_plate_area, in^2)");
+      }
       d.radius_in = positive(*r, "radius", "rotor radius R, in");
       d.rpm = positive(*r, "rpm", "rotor speed, rev/min");
       d.gross_weight_lbf = positive(*r, "gross_weight", "gross weight, lbf");
@@ -135,6 +184,12 @@ Case parse_case(const std::string& text, const std::string& file) {
       require(*r, "air_density", d.air_density_lbf_s2_per_in4 > 0.0, "a positive density, lbf s^2/in^4");
       d.fuselage_offset_in = r->number_required("fuselage_offset", "offset h of the fuselage drag center below the hub, in");
     } else {
+      for (const char* k : {"radius", "rpm", "gross_weight", "flat_plate_area", "air_density"}) {
+        if (r->has(k)) {
+          r->fail(k, "no dimensional key in a nondimensional case (units = \"in-lbf-s\" for inches and pounds; "
+                     "without 'units' the case is nondimensional)");
+        }
+      }
       c.rotor.weight_coefficient = nonnegative_required(*r, "weight_coefficient", "weight coefficient C_W");
       c.rotor.fuselage_drag_area = nonnegative_required(*r, "fuselage_drag_area", "f/A, fuselage flat-plate area over disk area");
       c.rotor.fuselage_offset = r->number_required("fuselage_offset", "h/R, fuselage drag center below the hub");
@@ -172,6 +227,10 @@ Case parse_case(const std::string& text, const std::string& file) {
     if (t->has("lag")) c.targets.lag = target(*t, "lag", {"stiffness", "hinge_spring"});
     if (t->has("flap")) c.targets.flap = target(*t, "flap", {"stiffness", "hinge_spring"});
     if (t->has("torsion")) c.targets.torsion = target(*t, "torsion", {"stiffness", "pitch_spring"});
+    for (const char* m : {"lag", "flap", "torsion"}) {
+      const std::string tune = std::string(m) + "_tune";
+      if (t->has(tune) && !t->has(m)) t->fail(tune, fmt::format("a target '{}' in the same table (the {} says what it tunes)", m, tune));
+    }
     if (auto e = t->number("tuned_at_root_offset")) {
       require(*t, "tuned_at_root_offset", *e >= 0.0 && *e < 1.0, "a root offset e1/l in [0, 1)");
       if (dim) t->fail("tuned_at_root_offset", "nondimensional cases only");
@@ -204,6 +263,10 @@ Case parse_case(const std::string& text, const std::string& file) {
         }
         p->distribution(key);
         return Distribution::uniform(1.0);  // initial value; the frequency tuning replaces it
+      }
+      if (!p->has(key)) {
+        p->fail(key, fmt::format("a {} stiffness{} (number or table), but the key is missing (or give a target "
+                                 "blade.frequency_targets.{} to solve for it)", dirn, dim ? ", lbf in^2" : " / (m0 Omega^2 l^4)", dirn));
       }
       return positive_distribution(*p, key, fmt::format("{} stiffness{}", dirn, dim ? ", lbf in^2" : " / (m0 Omega^2 l^4)"));
     };
@@ -245,6 +308,17 @@ Case parse_case(const std::string& text, const std::string& file) {
     };
     check(c.blade.properties.cg_offset, "cg_offset");
     check(c.blade.properties.ac_offset, "ac_offset");
+    // A radius of gyration of a section whose mass lies within the chord cannot exceed the chord.
+    for (const char* key : {"km2", "km3"}) {
+      const Distribution& dd = std::string(key) == "km2" ? c.blade.properties.km2 : c.blade.properties.km3;
+      for (double v : dd.value) {
+        if (v > chord * (1.0 + 1e-12)) {
+          throw InputError(file, std::string("blade.properties.") + key,
+                           fmt::format("a radius of gyration at most the chord, {:.5g}{} (got {})", chord,
+                                       dim ? " in" : " (units of l)", v));
+        }
+      }
+    }
   }
 
   // [blade.damping]: structural (viscous) damping, always nondimensional
@@ -329,14 +403,18 @@ Case parse_case(const std::string& text, const std::string& file) {
   top.finish();
 
   if (dim) detail::nondimensionalize(c, d);
+  check_scaled(c, file, dim);
   return c;
 }
 
 Case load_case(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "(file)", "a case file, not a folder");
   std::ifstream in(path);
   if (!in) throw InputError(path, "(file)", "a readable case file");
   std::stringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) throw InputError(path, "(file)", "a readable case file (read error)");
   return parse_case(ss.str(), path);
 }
 
