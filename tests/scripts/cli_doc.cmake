@@ -1,0 +1,22 @@
+# Regenerate docs/cli.md (DOC) from the --help of the tools in BIN into OUT and require identical
+# bytes; on a difference print the unified diff and the command that updates the document.
+get_filename_component(outdir ${OUT} DIRECTORY)
+file(MAKE_DIRECTORY ${outdir})
+file(REMOVE ${OUT})
+execute_process(COMMAND ${PYTHON} ${SRC}/scripts/gen_cli_doc.py ${BIN} --doc ${DOC} --out ${OUT}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 1)
+  message(FATAL_ERROR "docs/cli.md cites options that no tool accepts (fix the prose):\n${err}")
+elseif(NOT rc EQUAL 0)
+  message(FATAL_ERROR "scripts/gen_cli_doc.py failed (exit ${rc}):\n${out}${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DOC} ${OUT} RESULT_VARIABLE differ)
+if(differ)
+  find_program(DIFF diff)
+  set(d "")
+  if(DIFF)
+    execute_process(COMMAND ${DIFF} -u ${DOC} ${OUT} OUTPUT_VARIABLE d)
+  endif()
+  message(FATAL_ERROR "${d}\n${err}\ndocs/cli.md is stale: run python3 scripts/gen_cli_doc.py build/bin")
+endif()
+message(STATUS "docs/cli.md matches the --help of every command")
