@@ -4,8 +4,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -195,6 +197,22 @@ nlohmann::ordered_json exponents_json(const std::vector<response::FloquetExponen
   return a;
 }
 
+// Stability of a converged solution: the largest real part (per rev) of the Floquet exponents or
+// hover eigenvalues. A positive one is a converged but UNSTABLE solution (|Floquet multiplier| =
+// exp(2 pi real) > 1): reported in the JSON (`stable`) and on stderr, exit code still 0.
+double max_real_part(const std::vector<response::FloquetExponent>& v) {
+  double m = -std::numeric_limits<double>::infinity();
+  for (const auto& e : v) m = std::max(m, e.real);
+  return m;
+}
+
+void warn_if_unstable(const char* what, double max_real) {
+  if (max_real > 0.0)
+    std::cerr << fmt::format("hhcsim: the {} is converged but UNSTABLE: largest real part {:+.5f}/rev "
+                             "(growth per rev exp(2 pi x) = {:.4f} > 1)\n",
+                             what, max_real, std::exp(2.0 * M_PI * max_real));
+}
+
 nlohmann::ordered_json harmonics_json(const hubloads::Harmonics& h) {
   return {{"mean", h.mean}, {"nb_cos", h.nb_cos}, {"nb_sin", h.nb_sin}, {"peak_to_peak", h.peak_to_peak},
           {"peak_to_peak_total", h.peak_to_peak_total}, {"max_abs", h.max_abs}, {"cos", h.cos}, {"sin", h.sin}};
@@ -249,6 +267,10 @@ int run_hover(const SimOptions& o) {
   j["residual_history"] = r.residual_history;
   j["y0"] = std::vector<double>(r.y0.data(), r.y0.data() + r.y0.size());
   j["eigenvalues"] = exponents_json(r.eigenvalues);
+  const double hover_max_real = max_real_part(r.eigenvalues);
+  j["stable"] = !(hover_max_real > 0.0);
+  j["max_real"] = hover_max_real;
+  warn_if_unstable("hover equilibrium", hover_max_real);
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -297,6 +319,10 @@ int run_response(const SimOptions& o) {
   j["residual_history"] = norms;
   j["convergence"] = o.convergence;
   j["floquet"] = exponents_json(r.floquet);
+  const double floquet_max_real = max_real_part(r.floquet);
+  j["stable"] = !(floquet_max_real > 0.0);
+  j["floquet_max_real"] = floquet_max_real;
+  warn_if_unstable("periodic response", floquet_max_real);
   // Generalized coordinates: constant and harmonics [a0, a_c1, a_s1, ...] per mode.
   nlohmann::ordered_json harm = nlohmann::ordered_json::array();
   for (int k = 0; k < r.y.rows(); ++k) {
@@ -353,6 +379,8 @@ int run_response(const SimOptions& o) {
                              o.convergence, norms.empty() ? 0.0 : norms.back());
     for (const auto& e : r.floquet)
       std::cout << fmt::format("  {:>9.5f} {:+9.5f}i  mode {} ({})\n", e.real, e.imag, e.mode, e.dominant);
+    std::cout << (floquet_max_real > 0.0 ? fmt::format("UNSTABLE: largest Floquet real part {:+.5f}/rev\n", floquet_max_real)
+                                         : std::string("stable\n"));
   }
   return 0;
 }

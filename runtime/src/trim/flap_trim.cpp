@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -328,58 +329,67 @@ FlapTrimResult flap_trim(const Case& c, const Blade& tuned_blade, const FlapMode
   FlapTrimResult res;
   const FlapTrimModel model(c, tuned_blade, mode, mu, o);
   std::array<double, 5> x = pack(o.use_initial ? o.initial : estimate(c, mu));
-  FlapLoads L = model.evaluate(unpack(x));
-  double norm = norm5(L.residuals);
-  res.residual_history.push_back(norm);
+  FlapLoads L;
+  double norm = std::numeric_limits<double>::infinity();
   int it = 0;
-  while (norm >= o.tolerance && it < o.max_iterations) {
-    ++it;
-    // Newton step with a central-difference Jacobian (the residuals are smooth in the trim state:
-    // the reverse-flow split depends on mu and psi only).
-    Eigen::Matrix<double, 5, 5> J;
-    for (int k = 0; k < 5; ++k) {
-      std::array<double, 5> xp = x, xm = x;
-      xp[static_cast<std::size_t>(k)] += o.fd_step;
-      xm[static_cast<std::size_t>(k)] -= o.fd_step;
-      const auto rp = model.evaluate(unpack(xp)).residuals, rm = model.evaluate(unpack(xm)).residuals;
-      for (int i = 0; i < 5; ++i)
-        J(i, k) = (rp[static_cast<std::size_t>(i)] - rm[static_cast<std::size_t>(i)]) / (2.0 * o.fd_step);
-    }
-    Eigen::Matrix<double, 5, 1> F;
-    for (int i = 0; i < 5; ++i) F(i) = L.residuals[static_cast<std::size_t>(i)];
-    Eigen::FullPivLU<Eigen::Matrix<double, 5, 5>> lu(J);
-    // Central differences of round-off-level residuals are ~1e-13; genuine entries are > 1e-6 of the
-    // largest. An articulated rotor with zero hinge offset has no hub moment: 3.19-3.20 then do not
-    // depend on the cyclic and the trim is undetermined.
-    lu.setThreshold(1e-9);
-    if (!lu.isInvertible()) {
-      res.failure = fmt::format("trim Jacobian singular at iteration {} (rank {} of 5): the controls do not "
-                                "determine the five equations (e.g. no hub moment with zero hinge offset)",
-                                it, lu.rank());
-      break;
-    }
-    const Eigen::Matrix<double, 5, 1> dx = lu.solve(-F);
-    // Backtracking: accept the first step length that reduces the residual norm.
-    double t = 1.0;
-    bool accepted = false;
-    for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
-      std::array<double, 5> xt = x;
-      for (int k = 0; k < 5; ++k) xt[static_cast<std::size_t>(k)] += t * dx(k);
-      FlapLoads Lt = model.evaluate(unpack(xt));
-      const double nt = norm5(Lt.residuals);
-      if (std::isfinite(nt) && nt < norm) {
-        x = xt, L = std::move(Lt), norm = nt, accepted = true;
+  // A flap response that cannot be computed (FlapTrimModel::evaluate throws std::runtime_error when
+  // its fixed point on U does not converge, e.g. an impossible weight coefficient) is a trim that did
+  // not converge, reported in res.failure -- never an exception out of the trim (exit 3, not 1).
+  try {
+    L = model.evaluate(unpack(x));
+    norm = norm5(L.residuals);
+    res.residual_history.push_back(norm);
+    while (norm >= o.tolerance && it < o.max_iterations) {
+      ++it;
+      // Newton step with a central-difference Jacobian (the residuals are smooth in the trim state:
+      // the reverse-flow split depends on mu and psi only).
+      Eigen::Matrix<double, 5, 5> J;
+      for (int k = 0; k < 5; ++k) {
+        std::array<double, 5> xp = x, xm = x;
+        xp[static_cast<std::size_t>(k)] += o.fd_step;
+        xm[static_cast<std::size_t>(k)] -= o.fd_step;
+        const auto rp = model.evaluate(unpack(xp)).residuals, rm = model.evaluate(unpack(xm)).residuals;
+        for (int i = 0; i < 5; ++i)
+          J(i, k) = (rp[static_cast<std::size_t>(i)] - rm[static_cast<std::size_t>(i)]) / (2.0 * o.fd_step);
+      }
+      Eigen::Matrix<double, 5, 1> F;
+      for (int i = 0; i < 5; ++i) F(i) = L.residuals[static_cast<std::size_t>(i)];
+      Eigen::FullPivLU<Eigen::Matrix<double, 5, 5>> lu(J);
+      // Central differences of round-off-level residuals are ~1e-13; genuine entries are > 1e-6 of the
+      // largest. An articulated rotor with zero hinge offset has no hub moment: 3.19-3.20 then do not
+      // depend on the cyclic and the trim is undetermined.
+      lu.setThreshold(1e-9);
+      if (!lu.isInvertible()) {
+        res.failure = fmt::format("trim Jacobian singular at iteration {} (rank {} of 5): the controls do not "
+                                  "determine the five equations (e.g. no hub moment with zero hinge offset)",
+                                  it, lu.rank());
+        break;
+      }
+      const Eigen::Matrix<double, 5, 1> dx = lu.solve(-F);
+      // Backtracking: accept the first step length that reduces the residual norm.
+      double t = 1.0;
+      bool accepted = false;
+      for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
+        std::array<double, 5> xt = x;
+        for (int k = 0; k < 5; ++k) xt[static_cast<std::size_t>(k)] += t * dx(k);
+        FlapLoads Lt = model.evaluate(unpack(xt));
+        const double nt = norm5(Lt.residuals);
+        if (std::isfinite(nt) && nt < norm) {
+          x = xt, L = std::move(Lt), norm = nt, accepted = true;
+          break;
+        }
+      }
+      res.residual_history.push_back(norm);
+      if (!accepted) {
+        res.failure = fmt::format("no descent along the Newton step at iteration {} (residual norm {:.3e})", it, norm);
         break;
       }
     }
-    res.residual_history.push_back(norm);
-    if (!accepted) {
-      res.failure = fmt::format("no descent along the Newton step at iteration {} (residual norm {:.3e})", it, norm);
-      break;
-    }
+  } catch (const std::runtime_error& e) {
+    res.failure = fmt::format("{} (trim iteration {})", e.what(), it);
   }
   res.iterations = it;
-  res.converged = norm < o.tolerance;
+  res.converged = res.failure.empty() && norm < o.tolerance;
   if (!res.converged && res.failure.empty())
     res.failure = fmt::format("not converged in {} iterations (residual norm {:.3e})", it, norm);
   res.state = unpack(x);

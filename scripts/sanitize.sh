@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# AddressSanitizer + UndefinedBehaviorSanitizer run of the whole default test suite (ctest -LE long).
+# Builds into build-asan (override with HHC_ASAN_BUILD_DIR) with -DHHC_SANITIZE=ON, -O1 -g1 and the
+# assertions kept (no -DNDEBUG, so Eigen's index checks run too), warnings as errors, no benchmarks.
+# Any sanitizer report fails: halt_on_error=1, leaks detected, and every report is also written to
+# $BUILD/sanitizer-logs/ -- the script fails when that folder holds a report even if the test that
+# produced it passed (a CLI test expecting a non-zero exit code would otherwise hide one).
+# Suppressions (third-party code only) and the measured times: docs/robustness.md, section Sanitizers.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+bash scripts/install-deps.sh
+BUILD=${HHC_ASAN_BUILD_DIR:-build-asan}
+JOBS=${HHC_JOBS:-$(nproc)}
+launcher=()
+if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DHHC_SANITIZE=ON -DHHC_WERROR=ON -DHHC_BUILD_BENCH=OFF "${launcher[@]}"
+
+LOGS="$ROOT/$BUILD/sanitizer-logs"
+[ "${BUILD#/}" != "$BUILD" ] && LOGS="$BUILD/sanitizer-logs"
+rm -rf "$LOGS"
+mkdir -p "$LOGS"
+SUPP="$ROOT/scripts/sanitizer"
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$LOGS/asan:log_exe_name=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:report_error_type=1:log_path=$LOGS/ubsan:log_exe_name=1"
+export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
+
+# The build runs the gtest executables too (test discovery), so it is under the same options.
+cmake --build "$BUILD" -j "$JOBS"
+status=0
+ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE long || status=$?
+
+reports=$(find "$LOGS" -type f | sort)
+if [ -n "$reports" ]; then
+  echo "sanitize: sanitizer reports were written:" >&2
+  for f in $reports; do
+    echo "==== $f" >&2
+    cat "$f" >&2
+  done
+  exit 1
+fi
+if [ "$status" -ne 0 ]; then
+  echo "sanitize: ctest failed (exit $status)" >&2
+  exit "$status"
+fi
+echo "sanitize: all default tests passed under ASan+UBSan, no sanitizer report"
