@@ -34,7 +34,7 @@ struct SimOptions {
   bool json = false, timing = false;
   std::string aero = "unsteady", apparent_mass = "on", loads = "implicit", jacobian = "analytic";
   std::string linearize = "frozen-H", convergence = "norm", reverse_flow = "4.31", axial = "on";
-  double mu = kUnset, theta0_deg = kUnset, theta1s_deg = 0.0, theta1c_deg = 0.0, lambda = kUnset;
+  double mu = kUnset, theta0_deg = kUnset, theta1s_deg = kUnset, theta1c_deg = kUnset, lambda = kUnset;
   int harmonics = 0, max_iterations = 40, tabulate = 65;
   double tolerance = 1e-6;
   std::string csv;
@@ -59,12 +59,12 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
   s->add_option("--theta0-deg", o.theta0_deg, "collective pitch, deg (default: trimmed)");
   s->add_option("--trim", o.trim, "flap | full: the trim used when no controls are given")
       ->check(CLI::IsMember({"flap", "full"}));
-  s->add_option("--lambda", o.lambda, "inflow ratio (default: momentum theory sqrt(C_W/2) in hover)");
+  s->add_option("--lambda", o.lambda, "inflow ratio, with --theta0-deg (default: momentum theory sqrt(C_W/2) in hover)");
   s->add_flag("--verbose", o.verbose, "progress on stderr");
   if (forward_flight) {
     s->add_option("--mu", o.mu, "advance ratio")->required()->check(CLI::Range(0.0, 1.0));
-    s->add_option("--theta1s-deg", o.theta1s_deg, "sine cyclic pitch, deg");
-    s->add_option("--theta1c-deg", o.theta1c_deg, "cosine cyclic pitch, deg");
+    s->add_option("--theta1s-deg", o.theta1s_deg, "sine cyclic pitch, deg (with --theta0-deg; default 0)");
+    s->add_option("--theta1c-deg", o.theta1c_deg, "cosine cyclic pitch, deg (with --theta0-deg; default 0)");
     s->add_option("--convergence", o.convergence, "norm (Eqn 3.38) | sum (Eqns 3.35-3.37)")
         ->check(CLI::IsMember({"norm", "sum"}));
     s->add_option("--tolerance", o.tolerance, "N_c of Eqn 3.38 (norm) or DELTA in percent (sum)")
@@ -152,6 +152,16 @@ nlohmann::ordered_json trim_json(const TrimOutcome& t, double mu) {
 
 Built build(const SimOptions& o, bool hover, TrimOutcome* trimmed) {
   Built b;
+  // Given controls replace the trim as a set (DESIGN.md): a cyclic or an inflow without the
+  // collective would otherwise be silently ignored by the trim.
+  if (o.theta0_deg >= kUnset) {
+    const std::pair<const char*, double> partial[] = {
+        {"--theta1s-deg", o.theta1s_deg}, {"--theta1c-deg", o.theta1c_deg}, {"--lambda", o.lambda}};
+    for (const auto& [name, v] : partial)
+      if (v < kUnset)
+        throw InputError("(command line)", name,
+                         "--theta0-deg as well (given controls replace the trim; without any of them the rotor is trimmed)");
+  }
   b.c = load_case(o.case_file);
   std::vector<std::string> notes;
   b.blade = structure::apply_frequency_targets(b.c, &notes);
@@ -170,8 +180,8 @@ Built build(const SimOptions& o, bool hover, TrimOutcome* trimmed) {
     b.controls.lambda = trimmed->x.lambda;
   } else {
     b.controls.theta0 = o.theta0_deg * kDeg;
-    b.controls.theta1s = hover ? 0.0 : o.theta1s_deg * kDeg;
-    b.controls.theta1c = hover ? 0.0 : o.theta1c_deg * kDeg;
+    b.controls.theta1s = hover || o.theta1s_deg >= kUnset ? 0.0 : o.theta1s_deg * kDeg;
+    b.controls.theta1c = hover || o.theta1c_deg >= kUnset ? 0.0 : o.theta1c_deg * kDeg;
     // Momentum theory in hover, T = W: lambda = sqrt(C_W / 2) (when not given).
     b.controls.lambda = o.lambda < kUnset ? o.lambda : std::sqrt(b.c.rotor.weight_coefficient / 2.0);
   }

@@ -54,6 +54,10 @@ expect_2("--aero" response ${CASE} --mu 0.3 ${CTRL} --aero bogus)
 expect_2("--mu" response ${CASE} --mu 7 ${CTRL})
 expect_2("--trim" response ${CASE} --mu 0.3 --trim bogus)
 expect_2("no-such.toml" response ${WORK}/no-such.toml --mu 0.3 ${CTRL})
+# Given controls replace the trim as a set: a cyclic or an inflow without the collective is refused.
+expect_2("--theta1s-deg.*--theta0-deg" response ${CASE} --mu 0.3 --theta1s-deg -3)
+expect_2("--lambda.*--theta0-deg" response ${CASE} --mu 0.3 --lambda 0.05)
+expect_2("--lambda.*--theta0-deg" hover ${CASE} --lambda 0.05)
 # 6. Hover: exit 0 and the contract keys.
 execute_process(COMMAND ${HHCSIM} hover ${CASE} --theta0-deg 8 --json RESULT_VARIABLE rc OUTPUT_VARIABLE h ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
