@@ -152,6 +152,11 @@ nlohmann::ordered_json trim_json(const TrimOutcome& t, double mu) {
 
 Built build(const SimOptions& o, bool hover, TrimOutcome* trimmed) {
   Built b;
+  b.c = load_case(o.case_file);
+  std::vector<std::string> notes;
+  b.blade = structure::apply_frequency_targets(b.c, &notes);
+  for (const auto& n : notes)
+    if (o.verbose) std::cerr << "hhcsim: " << n << "\n";
   // Given controls replace the trim as a set (DESIGN.md): a cyclic or an inflow without the
   // collective would otherwise be silently ignored by the trim.
   if (o.theta0_deg >= kUnset) {
@@ -162,11 +167,6 @@ Built build(const SimOptions& o, bool hover, TrimOutcome* trimmed) {
         throw InputError("(command line)", name,
                          "--theta0-deg as well (given controls replace the trim; without any of them the rotor is trimmed)");
   }
-  b.c = load_case(o.case_file);
-  std::vector<std::string> notes;
-  b.blade = structure::apply_frequency_targets(b.c, &notes);
-  for (const auto& n : notes)
-    if (o.verbose) std::cerr << "hhcsim: " << n << "\n";
   b.controls.mu = hover ? 0.0 : o.mu;
   b.controls.hhc_frequency = b.c.rotor.blades;
   if (o.theta0_deg >= kUnset) {
