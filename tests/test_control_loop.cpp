@@ -7,18 +7,13 @@
 #include <memory>
 #include <random>
 #include <string>
+#include "control_test_util.hpp"
 
 using namespace hhc::control;
 
 namespace {
 
-Eigen::MatrixXd randn(int r, int c, std::mt19937_64& rng) {
-  std::normal_distribution<double> nd(0.0, 1.0);
-  Eigen::MatrixXd A(r, c);
-  for (int j = 0; j < c; ++j)
-    for (int i = 0; i < r; ++i) A(i, j) = nd(rng);
-  return A;
-}
+using hhc::test_util::randn;
 
 // 6 x 6 plant (6.93: three N_b/rev shears, sine and cosine) with well-conditioned T, and an
 // initial estimate of T 10 % off element-wise -- the role of the baseline transfer matrices of

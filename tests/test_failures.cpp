@@ -14,19 +14,14 @@
 #include "hhc/control/control.hpp"
 #include "hhc/structure/modes.hpp"
 #include "hhc/trim/flap_trim.hpp"
+#include "control_test_util.hpp"
 
 using namespace hhc;
 using namespace hhc::control;
 
 namespace {
 
-Eigen::MatrixXd randn(int r, int c, std::mt19937_64& rng) {
-  std::normal_distribution<double> nd(0.0, 1.0);
-  Eigen::MatrixXd A(r, c);
-  for (int j = 0; j < c; ++j)
-    for (int i = 0; i < r; ++i) A(i, j) = nd(rng);
-  return A;
-}
+using hhc::test_util::randn;
 
 }  // namespace
 

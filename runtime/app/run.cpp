@@ -336,6 +336,21 @@ struct HhcOutcome {
   int iterations = 0;
 };
 
+// The controls of a converged trim row, and the options of the HHC plant on the shears (Eqn 6.93).
+response::Controls trimmed_controls(const TrimRow& t) {
+  response::Controls ctl;
+  ctl.mu = t.mu, ctl.lambda = t.x.lambda, ctl.theta0 = t.x.theta0, ctl.theta1s = t.x.theta1s, ctl.theta1c = t.x.theta1c;
+  return ctl;
+}
+
+hhcloop::PlantOptions shear_plant_options(const Case& c, const std::string& aero) {
+  hhcloop::PlantOptions po;
+  po.model = model_options(aero);
+  po.response.harmonics = c.discretization.harmonics;
+  po.objective = hhcloop::Objective::shears;
+  return po;
+}
+
 HhcOutcome hhc_study(const RunOptions& o, const Case& c, const Blade& blade, const TrimRow& t, Progress& progress) {
   HhcOutcome h;
   h.j["case"] = o.case_file;
@@ -349,13 +364,7 @@ HhcOutcome hhc_study(const RunOptions& o, const Case& c, const Blade& blade, con
     progress.done(false);
     return h;
   }
-  response::Controls ctl;
-  ctl.mu = t.mu, ctl.lambda = t.x.lambda, ctl.theta0 = t.x.theta0, ctl.theta1s = t.x.theta1s, ctl.theta1c = t.x.theta1c;
-  hhcloop::PlantOptions po;
-  po.model = model_options(t.aero);
-  po.response.harmonics = c.discretization.harmonics;
-  po.objective = hhcloop::Objective::shears;
-  hhcloop::NonlinearPlant plant(c, blade, ctl, po);
+  hhcloop::NonlinearPlant plant(c, blade, trimmed_controls(t), shear_plant_options(c, t.aero));
   const double step = 1.0 / 3.0;
   try {
     const auto inc = hhcloop::transfer_matrix_increments(plant, Eigen::VectorXd::Zero(6), step);
@@ -367,7 +376,7 @@ HhcOutcome hhc_study(const RunOptions& o, const Case& c, const Blade& blade, con
     const auto res = hhcloop::run_closed_loop(plant, lo, &inc.T);
     h.converged = true;
     h.j["converged"] = true;
-    h.j["measurement_names"] = hhcloop::measurement_names(po.objective);
+    h.j["measurement_names"] = hhcloop::measurement_names(plant.options().objective);
     h.j["units"] = {{"theta", "deg, Eqn 6.92 order [0s, 0c, cs, cc, ss, sc]"},
                     {"Z", "N_b/rev sine, cosine hub-shear harmonics normalized by I_b (5.59), Eqn 6.93 order"},
                     {"T", "Z per degree"}};
@@ -432,8 +441,7 @@ struct OpenLoopOutcome {
   std::string phase_csv, linearity_csv, loops_csv;  // rows without header
 };
 
-OpenLoopOutcome open_loop_study(const RunOptions& o, const Case& c, const Blade& blade, const TrimRow& t,
-                                Progress& progress) {
+OpenLoopOutcome open_loop_study(const Case& c, const Blade& blade, const TrimRow& t, Progress& progress) {
   OpenLoopOutcome r;
   r.j = {{"mu", t.mu}, {"aero", t.aero}};
   progress.start(fmt::format("HHC open loop + fixed gain at mu {:g} ({})", t.mu, t.aero));
@@ -443,14 +451,7 @@ OpenLoopOutcome open_loop_study(const RunOptions& o, const Case& c, const Blade&
     progress.done(false);
     return r;
   }
-  (void)o;
-  response::Controls ctl;
-  ctl.mu = t.mu, ctl.lambda = t.x.lambda, ctl.theta0 = t.x.theta0, ctl.theta1s = t.x.theta1s, ctl.theta1c = t.x.theta1c;
-  hhcloop::PlantOptions po;
-  po.model = model_options(t.aero);
-  po.response.harmonics = c.discretization.harmonics;
-  po.objective = hhcloop::Objective::shears;
-  hhcloop::NonlinearPlant plant(c, blade, ctl, po);
+  hhcloop::NonlinearPlant plant(c, blade, trimmed_controls(t), shear_plant_options(c, t.aero));
   try {
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
     const auto base = plant.evaluate(zero);
@@ -682,7 +683,7 @@ int run_studies(const RunOptions& o) {
     for (const auto& aero : aeros) {
       const bool done = std::find(mus.begin(), mus.end(), hhc_mu) != mus.end();
       const TrimRow tr = done ? full_trim_of(hhc_mu, aero) : full_trim_row(c, blade, hhc_mu, aero);
-      const OpenLoopOutcome ol = open_loop_study(o, c, blade, tr, progress);
+      const OpenLoopOutcome ol = open_loop_study(c, blade, tr, progress);
       phase += ol.phase_csv, lin += ol.linearity_csv, loops += ol.loops_csv;
       oj.push_back(ol.j);
       ok = ok && ol.converged;
