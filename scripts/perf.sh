@@ -113,7 +113,7 @@ for c in "${cases[@]}"; do
   stem="$(basename "$c" .toml)"
   # The report studied the OH-6A at mu = 0.253 only (chapter XI); the others over mu 0-0.4 (README).
   extra=()
-  [[ "$stem" == oh6a ]] && extra=(--mu 0 0.1 0.2 0.253 --hhc-mu 0.253)
+  [[ "$stem" == oh6a ]] && extra=(--mu 0 0.1 0.2 0.253 --hhc-mu 0.253 --aero unsteady)
   timed "hhcsim run $stem" "$work/run_$stem" "$build/bin/hhcsim" run "$c" --out "$work/run_$stem" "${extra[@]}"
 done
 cut -d' ' -f1-3 /proc/loadavg > "$work/loadavg_end" 2>/dev/null || echo unknown > "$work/loadavg_end"

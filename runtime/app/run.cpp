@@ -56,6 +56,7 @@ struct RunOptions {
   bool quick = false, no_plots = false;
   std::vector<double> mu = {0.0, 0.1, 0.2, 0.3, 0.4};  // trim and response sweep (chapter VII)
   double hhc_mu = 0.3;                                 // the HHC study (chapters VIII-X; OH-6A: 0.253)
+  std::vector<std::string> aero = {"quasisteady", "unsteady"};  // the aerodynamic models of the studies
 };
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -580,9 +581,10 @@ int run_studies(const RunOptions& o) {
 
   const double hhc_mu = o.hhc_mu;
   const std::vector<double> mus = o.quick ? std::vector<double>{hhc_mu} : o.mu;
-  const std::vector<std::string> aeros =
-      o.quick ? std::vector<std::string>{"quasisteady"} : std::vector<std::string>{"quasisteady", "unsteady"};
-  const std::string hhc_aero = o.quick ? "quasisteady" : "unsteady";
+  const std::vector<std::string> aeros = o.quick ? std::vector<std::string>{"quasisteady"} : o.aero;
+  // The HHC closed loop with the unsteady model when it is among them (chapters IX-XI), else the first.
+  const std::string hhc_aero =
+      std::find(aeros.begin(), aeros.end(), "unsteady") != aeros.end() ? "unsteady" : aeros.front();
   const int n_mu = static_cast<int>(mus.size()), n_aero = static_cast<int>(aeros.size());
   Progress progress(1 + n_mu * (n_aero + 1) + n_mu * n_aero + 1 + n_aero + 1);
   json summary;
@@ -756,6 +758,9 @@ void register_run(CLI::App& app, Action& action) {
   s->add_option("--mu", o->mu, "advance ratios of the trim and response sweep (default 0 0.1 0.2 0.3 0.4)")
       ->expected(1, 20)
       ->check(CLI::Range(0.0, 0.99));
+  s->add_option("--aero", o->aero, "aerodynamic models of the studies (default quasisteady unsteady; OH-6A, chapter XI: unsteady)")
+      ->expected(1, 2)
+      ->check(CLI::IsMember({"quasisteady", "unsteady"}));
   s->add_option("--hhc-mu", o->hhc_mu, "advance ratio of the HHC study (report: 0.3; OH-6A, chapter XI: 0.253)")
       ->check(CLI::Range(0.0, 0.99));
   s->add_flag("--no-plots", o->no_plots, "do not run scripts/plot_run.py");
