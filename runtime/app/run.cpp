@@ -335,6 +335,7 @@ struct HhcOutcome {
   std::vector<double> percent;  // final pp in percent of baseline, the six hub loads
   double T_max = 0.0, power_change = 0.0;
   int iterations = 0;
+  Eigen::MatrixXd T;  // the transfer matrix by 1/3-degree increments (reused by the open-loop study)
 };
 
 // The controls of a converged trim row, and the options of the HHC plant on the shears (Eqn 6.93).
@@ -384,6 +385,7 @@ HhcOutcome hhc_study(const RunOptions& o, const Case& c, const Blade& blade, con
     h.j["transfer"] = {{"method", "increments"}, {"step_deg", step}, {"Z_baseline", vec(inc.Z_base)},
                        {"T", matrix_json(inc.T)}};
     h.T_max = inc.T.cwiseAbs().maxCoeff();
+    h.T = inc.T;
     json its = json::array();
     for (std::size_t i = 0; i < res.evaluations.size(); ++i) {
       const auto& e = res.evaluations[i];
@@ -442,7 +444,10 @@ struct OpenLoopOutcome {
   std::string phase_csv, linearity_csv, loops_csv;  // rows without header
 };
 
-OpenLoopOutcome open_loop_study(const Case& c, const Blade& blade, const TrimRow& t, Progress& progress) {
+// T_known: the transfer matrix of the same plant when the HHC study already computed it (skips the
+// six increments).
+OpenLoopOutcome open_loop_study(const Case& c, const Blade& blade, const TrimRow& t, const Eigen::MatrixXd* T_known,
+                                Progress& progress) {
   OpenLoopOutcome r;
   r.j = {{"mu", t.mu}, {"aero", t.aero}};
   progress.start(fmt::format("HHC open loop + fixed gain at mu {:g} ({})", t.mu, t.aero));
@@ -476,7 +481,7 @@ OpenLoopOutcome open_loop_study(const Case& c, const Blade& blade, const TrimRow
     hhcloop::ClosedLoopOptions lo;
     lo.controller = hhcloop::ControllerKind::fixed_gain;
     lo.iterations = 5;
-    const auto res = hhcloop::run_closed_loop(plant, lo);
+    const auto res = hhcloop::run_closed_loop(plant, lo, T_known);
     const auto& b0 = res.evaluations.front().loads;
     json its = json::array();
     for (std::size_t i = 0; i < res.evaluations.size(); ++i) {
@@ -683,9 +688,12 @@ int run_studies(const RunOptions& o) {
     json oj = json::array();
     bool ok = true;
     for (const auto& aero : aeros) {
+      // The HHC study's trim and transfer matrix for its aerodynamic model; the others trimmed here.
+      const bool same = aero == hhc_aero;
       const bool done = std::find(mus.begin(), mus.end(), hhc_mu) != mus.end();
-      const TrimRow tr = done ? full_trim_of(hhc_mu, aero) : full_trim_row(c, blade, hhc_mu, aero);
-      const OpenLoopOutcome ol = open_loop_study(c, blade, tr, progress);
+      const TrimRow tr = same ? hhc_trim : done ? full_trim_of(hhc_mu, aero) : full_trim_row(c, blade, hhc_mu, aero);
+      const OpenLoopOutcome ol =
+          open_loop_study(c, blade, tr, same && hhc.converged ? &hhc.T : nullptr, progress);
       phase += ol.phase_csv, lin += ol.linearity_csv, loops += ol.loops_csv;
       oj.push_back(ol.j);
       ok = ok && ol.converged;
