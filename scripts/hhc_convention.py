@@ -12,23 +12,17 @@ report's (a row may carry its own physical phase offset), the row offsets, and t
 docs/validation-hhc.md section 1.1 quotes its output.
 """
 import json
+import os
 import sys
 
 import numpy as np
 
-# Report Table 8.1 (quasisteady) and Table 8.2 (unsteady), transcribed; rows Eqn 6.93, columns 6.92.
-TABLE_8_1 = [[0.3145325, -0.2224358, -0.0447006, 0.0600985, -0.1066384, -0.2511157],
-             [-0.2216286, -0.3188984, 0.0572526, 0.0441021, -0.2526287, 0.1064007],
-             [-0.0680207, -0.0575412, 0.0156767, 0.0122215, -0.0879807, 0.0091254],
-             [-0.0569284, 0.0649546, 0.0097563, -0.0127674, 0.0093927, 0.0814574],
-             [0.0041394, 0.0806664, -0.0532560, 0.0065953, -0.0125365, -0.0249821],
-             [0.0734329, -0.0100913, 0.0120377, 0.0480450, -0.0136280, 0.0000364]]
-TABLE_8_2 = [[0.3975075, -0.0000851, -0.0326116, 0.0052673, 0.0276221, -0.2291952],
-             [0.0018428, -0.3944278, 0.0092679, 0.0358874, -0.2285797, -0.0251755],
-             [-0.0298565, -0.0405612, -0.0071383, 0.0244647, -0.0822938, 0.0075192],
-             [-0.0408923, 0.0294869, 0.0244328, 0.0068263, 0.0067259, 0.0820623],
-             [-0.0094324, 0.0419992, -0.0516340, 0.0210999, 0.0071792, -0.0322288],
-             [0.0422244, 0.0102764, 0.0220154, 0.0528939, -0.0321438, -0.0064157]]
+# Report Tables 8.1 (quasisteady) and 8.2 (unsteady), transcribed once in the dossier's data file.
+_VALUES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "dossier_report_values.json")
+with open(_VALUES) as _fh:
+    _REPORT = json.load(_fh)
+TABLE_8_1 = _REPORT["T_qs"]["value"]
+TABLE_8_2 = _REPORT["T_u"]["value"]
 
 
 def reflection(B):
