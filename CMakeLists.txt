@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(hhc VERSION 0.1.0 LANGUAGES CXX)
 
 # hhc: aeroelastic simulation of helicopter rotors with higher harmonic control.
-# Data flow (DESIGN.md section 2): derive/ (GiNaC, build-time) -> templates/ -> generated/
+# Data flow (docs/architecture.md): derive/ (GiNaC, build-time) -> templates/ -> generated/
 # (committed plain C++) -> runtime/ (Eigen, SUNDIALS) ; verify/ (Ceres, GiNaC) checks it all.
 
 set(CMAKE_CXX_STANDARD 17)

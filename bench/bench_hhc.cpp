@@ -1,4 +1,4 @@
-// HHC benchmarks (DESIGN.md section 6: "transfer matrix + 5 closed-loop HHC iterations < 3 s";
+// HHC benchmarks (docs/performance.md targets: "transfer matrix + 5 closed-loop HHC iterations < 3 s";
 // docs/performance.md "HHC"; docs/validation-hhc.md section 6; scripts/perf.sh).
 //
 // One iteration is what `hhcsim hhc cases/soft_inplane.toml --mu 0.3 [--aero quasisteady]` computes

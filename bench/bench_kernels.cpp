@@ -1,4 +1,4 @@
-// Kernel benchmarks (DESIGN.md section 6; docs/performance.md "Kernels"; scripts/bench_kernels.sh).
+// Kernel benchmarks (docs/performance.md targets; docs/performance.md "Kernels"; scripts/bench_kernels.sh).
 //
 // For every load kernel (implicit and ordered aerodynamic and inertia loads) at one physical state:
 //   load          out only (jac = nullptr)

@@ -1,4 +1,4 @@
-// Response, Floquet and hub-load benchmarks (DESIGN.md section 6), measured side by side in one run:
+// Response, Floquet and hub-load benchmarks (docs/performance.md targets), measured side by side in one run:
 // the soft-in-plane blade at mu = 0.3, unsteady aerodynamics, given controls, convergence norm 1e-6;
 // analytic vs finite-difference Jacobians (same kernels, same tolerances). The full trim is in
 // bench_trim.cpp, the HHC loop in bench_hhc.cpp; scripts/perf.sh runs them all.

@@ -1,4 +1,4 @@
-// Trim benchmarks (DESIGN.md section 6: "full propulsive trim < 1 s"; docs/performance.md "Trim";
+// Trim benchmarks (docs/performance.md targets: "full propulsive trim < 1 s"; docs/performance.md "Trim";
 // scripts/perf.sh). What `hhcsim trim cases/soft_inplane.toml --mu 0.3 [--aero quasisteady]` runs,
 // with the CLI defaults (trim::FullTrimOptions{}, response::ModelOptions{} but the aerodynamics):
 //   FullTrim/<aero>   the full propulsive trim (section 3.3.3) at mu = 0.3 from the default start

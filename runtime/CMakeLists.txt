@@ -1,6 +1,6 @@
 # runtime/: the simulator library (hhc_runtime) and the hhcsim executable.
 # May depend on Eigen, SUNDIALS, toml++, nlohmann-json, fmt, CLI11 and generated/ (hhc_kernels);
-# never on GiNaC (DESIGN.md section 2: users build and run the simulator without the symbolic tool).
+# never on GiNaC (docs/architecture.md: users build and run the simulator without the symbolic tool).
 file(GLOB_RECURSE HHC_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(hhc_runtime STATIC ${HHC_RUNTIME_SOURCES})
 target_include_directories(hhc_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The performance suite (DESIGN.md section 6): one command builds the benchmarks (Release), runs every
+# The performance suite (docs/performance.md, Targets): one command builds the benchmarks (Release), runs every
 # benchmark of bench/ in one session with JSON output, times `hhc-derive` and the whole report
 # (`hhcsim run CASE --out DIR` for every case), and writes docs/performance.md through
 # scripts/perf_report.py. Each ratio is measured side by side inside one benchmark executable's run.

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Performance report of hhc (scripts/perf.sh; DESIGN.md section 6).
+"""Performance report of hhc (scripts/perf.sh; the targets of docs/performance.md).
 
     perf_report.py collect --work DIR --build BUILD --source SRC --reps N --kernel-reps N
                            --kernel-min-time S -o results.json
@@ -9,7 +9,7 @@
         into one JSON file.
     perf_report.py render results.json -o docs/performance.md
         Write the Markdown document: machine, every benchmark's time, the ratios measured side by
-        side, each DESIGN.md target met / not met. The prose of the document lives here.
+        side, each target met / not met. The prose of the document lives here.
 
 Exit codes: 0 written; 2 bad input (the message names the file, the key and what was expected).
 Targets are judged on CPU time (the benchmarks are single-threaded and the machine is shared, so the
@@ -255,7 +255,7 @@ def verdict(ok):
 
 INTRO = """# Performance
 
-Measured numbers of DESIGN.md section 6, written by `scripts/perf.sh` (one command: it builds the
+Measured numbers against the performance targets (section "Targets"), written by `scripts/perf.sh` (one command: it builds the
 benchmarks in Release, runs every Google Benchmark program of `bench/` with JSON output, times
 `hhc-derive` and `hhcsim run` on every case, and renders this file with `scripts/perf_report.py`).
 Do not edit the numbers by hand; the explanations are in `scripts/perf_report.py`. To reproduce:
@@ -482,7 +482,7 @@ def section_commands(R):
 
 
 def targets(R):
-    """(target, measured CPU, wall, met) rows for DESIGN.md section 6."""
+    """(target, measured CPU, wall, met) rows for the targets."""
     rows = []
     derive = next((c for c in R.commands if c.get("name") == "hhc-derive"), None)
     if derive:
@@ -551,8 +551,8 @@ def targets(R):
 
 
 def section_targets(R):
-    lines = ["## DESIGN.md targets", "",
-             "Each target of DESIGN.md section 6 (\"on one core of a 2-core CI-class machine\"), judged on CPU time.", "",
+    lines = ["## Targets", "",
+             "Each target of the product (\"on one core of a 2-core CI-class machine\"), judged on CPU time.", "",
              "| target | measured (CPU) | wall | verdict |", "|---|---|---|---|"]
     for t, m, w, ok in targets(R):
         lines.append(f"| {t} | {m} | {w} | {ok if isinstance(ok, str) else verdict(ok)} |")

@@ -1,5 +1,5 @@
 # tests/: unit and regression tests (ctest). One gtest executable per test_*.cpp file.
-# Tests never read ../shared: report numbers they check are transcribed in the test with their source.
+# Tests read nothing outside the repository: report numbers they check are transcribed in the test with their source.
 include(GoogleTest)
 file(GLOB_RECURSE HHC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${HHC_TEST_SOURCES})

@@ -1,6 +1,6 @@
 // HHC on the nonlinear model (report chapters VIII-IX): plant conventions, transfer-matrix
 // structure (section 8.4, Tables 8.1/8.2), linearity (8.3) and the fixed-gain closed loop (9.2).
-// Report numbers are transcribed here with their table/section (tests never read ../shared).
+// Report numbers are transcribed here with their table/section (tests read nothing outside the repository).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// `hhcsim modes` end to end: the JSON contract (DESIGN.md section 4) agrees with the library,
+// `hhcsim modes` end to end: the JSON contract (docs/contracts.md) agrees with the library,
 // the CSV is complete and written through a temporary name, and output is deterministic.
 #include <gtest/gtest.h>
 
@@ -50,7 +50,7 @@ TEST(structure_cli, ModesJsonMatchesLibrary) {
   EXPECT_NEAR(u.at("lag").get<double>(), 0.735, 1e-9);  // section 7.1 targets, bisection tolerance
   EXPECT_NEAR(u.at("flap").get<double>(), 1.123, 1e-9);
   EXPECT_NEAR(u.at("torsion").get<double>(), 3.17, 1e-9);
-  // Byte-identical from run to run (DESIGN.md section 4).
+  // Byte-identical from run to run (docs/contracts.md).
   EXPECT_EQ(run("modes " + kSoft + " --json", &rc), out);
 }
 

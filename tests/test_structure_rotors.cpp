@@ -1,5 +1,5 @@
 // The report's rotors (cases/*.toml) reproduce their stated frequencies (sections 7.1, 10.1, 11.2).
-// Report numbers are transcribed here with their source; the tests never read ../shared.
+// Report numbers are transcribed here with their source; the tests read nothing outside the repository.
 #include <gtest/gtest.h>
 
 #include <cmath>

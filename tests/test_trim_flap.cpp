@@ -101,7 +101,7 @@ TEST(FlapTrimClassical, ArticulatedRigidBladeMatchesJohnsonAndGessowMyers) {
       EXPECT_NEAR(L.beta1s, k.beta1s, kRoundOff * std::abs(k.beta0) + 1e-15);
       EXPECT_NEAR(L.CT / sa2, k.CT_over_sigma * c.rotor.solidity / sa2, kRoundOff * Tscale);
       EXPECT_NEAR(L.CH / sa2, k.CH_over_sigma_a_2, kRoundOff * Tscale);
-      // Articulated blade, zero offset, no spring: no hub moment (DESIGN.md ladder rung 7). Scale:
+      // Articulated blade, zero offset, no spring: no hub moment (docs/architecture.md, Validation ladder, rung 7). Scale:
       // the aerodynamic part alone is sigma a/2 * int r f_z ~ CT / 2.
       EXPECT_NEAR(L.CMpitch, 0.0, kRoundOff * sa2 * Tscale);
       EXPECT_NEAR(L.CMroll, 0.0, kRoundOff * sa2 * Tscale);

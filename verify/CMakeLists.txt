@@ -1,4 +1,4 @@
-# verify/: hhc-verify, the checks users run after a model change (DESIGN.md section 2):
+# verify/: hhc-verify, the checks users run after a model change (docs/architecture.md, Data flow):
 # generated Jacobians vs Ceres numerical differentiation, generated kernels vs GiNaC at 30+ digits,
 # derived velocities vs the printed 4.44-4.47. Links GiNaC (through hhc_derive_lib) and Ceres.
 file(GLOB HHC_VERIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

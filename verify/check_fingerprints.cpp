@@ -1,5 +1,5 @@
 // hhc-verify fingerprints [--update]: numerical fingerprints of every derived expression
-// (STYLE.md, the NRPy habit; docs/ordering.md "Fingerprints").
+// (docs/architecture.md, Habits, item 4: the NRPy habit; docs/ordering.md "Fingerprints").
 //
 // For every program of derive/ (each kernel's outputs and Jacobian entries, implicit and ordered):
 // its value, by GiNaC at 40 digits before any lowering, at three reproducible pseudo-random points

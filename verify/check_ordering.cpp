@@ -1,5 +1,5 @@
 // hhc-verify ordering: ordered kernels against implicit ones under the ordering scaling
-// (DESIGN.md section 5, rung 4; docs/ordering.md).
+// (docs/architecture.md, Validation ladder, rung 4; docs/ordering.md).
 //
 // Every input x is scaled by s^order(x) (theta_G by s^1/2, theta_G** by s^-1/2, lambda, bR, x_A by
 // s, ...). Then implicit(s) - ordered(s) must vanish like s^(L + 2) for the consistent variant

@@ -1,5 +1,5 @@
 // hhc-verify report-equations: the ordered loads against the printed 4.53-4.55 and 5.29-5.34
-// (as transcribed in derive/src/report_equations.cpp), term by term (DESIGN.md section 5, rung 4;
+// (as transcribed in derive/src/report_equations.cpp), term by term (docs/architecture.md, Validation ladder, rung 4;
 // docs/ordering.md "Comparison with the printed equations").
 //
 // Both sides are expanded into monomials of the registry symbols (sin psi, cos psi as atoms with

@@ -1,4 +1,4 @@
-// The checks of hhc-verify (DESIGN.md sections 2 and 5).
+// The checks of hhc-verify (docs/architecture.md: Data flow, Validation ladder).
 #pragma once
 
 #include <nlohmann/json.hpp>

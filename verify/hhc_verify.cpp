@@ -1,4 +1,4 @@
-// hhc-verify: the checks users run after a model change (DESIGN.md sections 2, 4, 5).
+// hhc-verify: the checks users run after a model change (docs/architecture.md, docs/contracts.md).
 //
 //   hhc-verify list [--json]
 //   hhc-verify eval KERNEL --input FILE.json

@@ -14,7 +14,7 @@ struct Sample {
   bool reverse_flow = false;
 };
 
-// The physical range of each named input (DESIGN.md section 5: slopes up to 0.2, mu up to 0.5,
+// The physical range of each named input (docs/architecture.md, Validation ladder, rung 3: slopes up to 0.2, mu up to 0.5,
 // pitch up to 20 deg, HHC-sized theta_G derivatives, reverse flow included).
 struct Range {
   double lo, hi;

@@ -1,4 +1,4 @@
-// hhc-derive: derive every kernel and write generated/ (DESIGN.md section 4).
+// hhc-derive: derive every kernel and write generated/ (docs/contracts.md).
 //
 //   hhc-derive [--out DIR] [--templates DIR] [--check] [--ordering-log]
 //

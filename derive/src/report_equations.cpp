@@ -1,6 +1,6 @@
 // Transcription of the report's printed equations (see report_equations.hpp and
 // docs/report-equations.md). Line numbers "L1214" refer to the OCR'd report text
-// (../shared/reference/000_4bfffb74924ec979.txt). One printed line per C++ line.
+// (the OCR text of the report used for the transcription; docs/report-equations.md). One printed line per C++ line.
 //
 // Reading policy (docs/report-equations.md, "Reading policy"):
 //  * glyphs the OCR rendered intact are read literally, star counts included (\dot = one star,

@@ -1,6 +1,6 @@
 // `hhcsim hover CASE` and `hhcsim response CASE --mu M`: hover equilibrium and eigenvalues
 // (section 3.2), forward-flight periodic response by quasilinearization and Floquet stability
-// (section 3.4). Options and JSON keys: DESIGN.md section 4, docs/cli.md.
+// (section 3.4). Options and JSON keys: docs/contracts.md, docs/cli.md.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -157,7 +157,7 @@ Built build(const SimOptions& o, bool hover, TrimOutcome* trimmed) {
   b.blade = structure::apply_frequency_targets(b.c, &notes);
   for (const auto& n : notes)
     if (o.verbose) std::cerr << "hhcsim: " << n << "\n";
-  // Given controls replace the trim as a set (DESIGN.md): a cyclic or an inflow without the
+  // Given controls replace the trim as a set (docs/contracts.md): a cyclic or an inflow without the
   // collective would otherwise be silently ignored by the trim.
   if (o.theta0_deg >= kUnset) {
     const std::pair<const char*, double> partial[] = {

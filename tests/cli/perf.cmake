@@ -1,6 +1,6 @@
 # Test of scripts/perf_report.py (the document writer of scripts/perf.sh): render docs/performance.md
 # from a small recorded benchmark file (tests/data/perf_fixture.json, a subset of a real perf.sh run)
-# and check that every section, every DESIGN.md target with a verdict and every benchmark is there,
+# and check that every section, every target with a verdict and every benchmark is there,
 # and that bad input exits 2 naming the key. Not a timing assertion: no number is checked.
 #
 # Included by tests/CMakeLists.txt (registers the test) and run by ctest in script mode (-P).
@@ -31,7 +31,7 @@ file(READ ${doc} text)
 
 # Every section, in order.
 set(pos -1)
-foreach(h "# Performance" "## Machine and build" "## DESIGN.md targets" "## Kernels" "## Response and Floquet"
+foreach(h "# Performance" "## Machine and build" "## Targets" "## Kernels" "## Response and Floquet"
           "## Trim" "## HHC: transfer matrix + five closed-loop iterations" "## Whole report and code generation"
           "## Notes")
   string(FIND "${text}" "\n${h}\n" at)
@@ -56,14 +56,14 @@ foreach(s "| CPU | Intel(R) Xeon(R) Processor" "| compiler | c++ (Debian 12.2.0"
   endif()
 endforeach()
 
-# Each DESIGN.md target of section 6 has a row with a verdict.
+# Each target has a row with a verdict.
 foreach(t "derive + emit all kernels < 60 s" "clean build of the whole project < 10 min"
           "analytic Jacobian of a load kernel > 5x faster" "response + Floquet (6 modes, 5 harmonics"
           "same with `--jacobian fd`: analytic at least 3x" "full propulsive trim < 1 s"
           "transfer matrix + 5 closed-loop HHC iterations < 3 s" "every study of the report")
   string(FIND "${text}" "${t}" at)
   if(at EQUAL -1)
-    message(FATAL_ERROR "performance.md: DESIGN.md target '${t}' missing")
+    message(FATAL_ERROR "performance.md: target '${t}' missing")
   endif()
 endforeach()
 string(REPLACE ";" "," flat "${text}")  # a CMake list splits at ";"

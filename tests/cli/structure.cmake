@@ -39,7 +39,7 @@ function(hhc_structure_cli name rc)
   set_tests_properties(cli_structure_${name} PROPERTIES LABELS "cli" TIMEOUT 30)
 endfunction()
 
-# JSON contract (DESIGN.md section 4): modes[] {index, frequency_per_rev, dominant} and
+# JSON contract (docs/contracts.md): modes[] {index, frequency_per_rev, dominant} and
 # uncoupled_fundamental_per_rev {lag, flap, torsion}. The soft-in-plane 1L is 0.735 /rev.
 foreach(c soft_inplane stiff_inplane torsionally_stiff hingeless_offset5 articulated_offset5 oh6a)
   hhc_structure_cli(modes_json_${c} 0 CMD ${HHCSIM} modes ${PROJECT_SOURCE_DIR}/cases/${c}.toml --json

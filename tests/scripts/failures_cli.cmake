@@ -1,4 +1,4 @@
-# hhcsim solver failures (DESIGN.md section 4: exit 3, `converged: false`, a `diagnostics` object, never
+# hhcsim solver failures (docs/contracts.md: exit 3, `converged: false`, a `diagnostics` object, never
 # the result keys) and a converged but unstable periodic solution (exit 0, `stable: false`, a warning).
 # Gaps filled here; already covered elsewhere: response --max-iterations 2 --json and the full trim of
 # an impossible weight (response_cli.cmake), hhc --tolerance 1e-30 (hhc_cli.cmake), the flap trim's

@@ -1,4 +1,4 @@
-# hhcsim hhc: JSON contract (DESIGN.md section 4), exit codes, determinism, CSV.
+# hhcsim hhc: JSON contract (docs/contracts.md), exit codes, determinism, CSV.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 set(ARGS --mu 0.3 --aero quasisteady --iterations 2 --json)

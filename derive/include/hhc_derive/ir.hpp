@@ -1,4 +1,4 @@
-// A small single-assignment IR for the emitter (STYLE.md: wrenfold habit).
+// A small single-assignment IR for the emitter (docs/architecture.md, Habits: the wrenfold habit).
 //
 // GiNaC expressions are lowered into a hash-consed DAG: structurally equal subexpressions become
 // one node, so common subexpressions are eliminated once over all outputs of a kernel (loads and

@@ -1,7 +1,7 @@
 // A staged derivation ("program"): named intermediates defined in order, then outputs.
 //
 // Each kernel of generated/ is one Program. Intermediates keep the GiNaC expressions small: the
-// implicit forms are never expanded (DESIGN.md section 1). Analytic Jacobians are built stage by
+// implicit forms are never expanded (docs/architecture.md). Analytic Jacobians are built stage by
 // stage with the chain rule on these named intermediates (forward mode), never by differentiating
 // one enormous tree (GiNaC does not memoize derivatives of shared subtrees).
 #pragma once

@@ -1,4 +1,4 @@
-// Symbol registry of the derivation (DESIGN.md section 2, STYLE.md "GiNaC itself").
+// Symbol registry of the derivation (docs/architecture.md: Data flow; Habits, item 2).
 //
 // Every quantity of the report's nondimensional kinematics is a named GiNaC symbol, created in
 // one fixed order (the order of registry.cpp) before any derivation, so that GiNaC's canonical

@@ -1,4 +1,4 @@
-// Faithful transcription of the report's printed equations into GiNaC (DESIGN.md section 5,
+// Faithful transcription of the report's printed equations into GiNaC (docs/architecture.md, Validation ladder,
 // rung 1 and rung 4: "the transcription committed first with its OCR ambiguities flagged").
 //
 // These are the equations AS PRINTED in the report (as far as the OCR lets us read them), not

@@ -1,7 +1,7 @@
 // hhcsim subcommands. Each subcommand lives in its own runtime/app/<name>.cpp and registers
 // itself on the CLI11 app through one function declared here; main() (runtime/app/hhcsim.cpp)
 // calls each register function and runs the selected action. An action returns the exit code:
-// 0 success, 2 bad input (hhc::InputError), 3 not converged, 1 anything else (DESIGN.md section 4).
+// 0 success, 2 bad input (hhc::InputError), 3 not converged, 1 anything else (docs/contracts.md).
 #pragma once
 
 #include <functional>

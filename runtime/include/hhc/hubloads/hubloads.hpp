@@ -21,7 +21,7 @@ struct Harmonics {
   double mean = 0.0;
   std::vector<double> cos, sin;  // harmonics 1..NHR
   double nb_cos = 0.0, nb_sin = 0.0;  // the N_b/rev harmonic (5.60)
-  double peak_to_peak = 0.0;          // twice the amplitude of the N_b/rev harmonic (DESIGN.md)
+  double peak_to_peak = 0.0;          // twice the amplitude of the N_b/rev harmonic (docs/contracts.md)
   double peak_to_peak_total = 0.0;    // max - min of the reconstructed history
   double max_abs = 0.0;               // of the reconstructed history
 };
