@@ -30,7 +30,9 @@ export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
 # The build runs the gtest executables too (test discovery), so it is under the same options.
 cmake --build "$BUILD" -j "$JOBS"
 status=0
-ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE long || status=$?
+# The golden outputs (docs/golden.md) are the Release build's bytes; this -O1 build without NDEBUG is
+# another build whose last bits need not match them, so the golden tests run in the Release stage only.
+ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE 'long|golden' || status=$?
 
 reports=$(find "$LOGS" -type f | sort)
 if [ -n "$reports" ]; then
