@@ -22,6 +22,7 @@
 
 #include <string>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/hhc/plant.hpp"
 #include "hhc/structure/modes.hpp"
@@ -41,8 +42,7 @@ double cpu_now() {
 double cpu_ms_since(double t0) { return cpu_now() - t0; }
 
 struct Fixture {
-  Case c = load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml");
-  Blade b = structure::apply_frequency_targets(c);
+  analysis::RotorAnalysis rotor{load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml")};
 };
 
 const Fixture& fixture() {
@@ -61,16 +61,15 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
     double t0 = cpu_now();
     trim::FullTrimOptions fo;
     fo.model.aero = aero;
-    const auto t = trim::full_trim(f.c, f.b, mu, fo);
+    const auto t = f.rotor.trim(analysis::TrimMethod::full, mu, fo);
     if (!t.converged) {
       state.SkipWithError(("trim did not converge: " + t.failure).c_str());
       return;
     }
-    response::Controls ctl;
-    ctl.mu = mu, ctl.lambda = t.x.lambda, ctl.theta0 = t.x.theta0, ctl.theta1s = t.x.theta1s, ctl.theta1c = t.x.theta1c;
+    const response::Controls ctl = f.rotor.controls(t);
     hhcloop::PlantOptions po;
     po.model.aero = aero;
-    po.response.harmonics = f.c.discretization.harmonics;
+    po.response.harmonics = f.rotor.rotor_case().discretization.harmonics;
     po.response.tolerance = 1e-6;
     po.objective = hhcloop::Objective::shears;
     hhcloop::ClosedLoopOptions lo;  // the CLI defaults: fixed-gain, global, later noise, lambda 1
@@ -78,26 +77,29 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
     lo.mode = control::Model::kGlobal;
     lo.iterations = 5;
     trim_ms += cpu_ms_since(t0);
-    try {
-      t0 = cpu_now();
-      hhcloop::NonlinearPlant plant(f.c, f.b, ctl, po);  // modes at the trimmed collective
-      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
-      const control::PerturbationResult T0 = transfer == Transfer::increments
-                                                 ? hhcloop::transfer_matrix_increments(plant, zero, 1.0 / 3.0)
-                                                 : hhcloop::transfer_matrix_exact(plant, zero, 1e-3);
-      transfer_ms += cpu_ms_since(t0);
-      t0 = cpu_now();
-      const auto res = hhcloop::run_closed_loop(plant, lo, &T0.T);
-      loop_ms += cpu_ms_since(t0);
-      responses += plant.responses();
-      const auto& b0 = res.evaluations.front().loads;
-      const auto& bl = res.evaluations.back().loads;
-      for (std::size_t k = 0; k < 3; ++k) pct[k] = 100.0 * bl.hub[k].peak_to_peak / b0.hub[k].peak_to_peak;
-      benchmark::DoNotOptimize(res.T_initial.data());
-    } catch (const hhcloop::NotConverged& e) {
-      state.SkipWithError((std::string("response did not converge: ") + e.what()).c_str());
+    t0 = cpu_now();
+    hhcloop::NonlinearPlant plant(f.rotor, ctl, po);  // the model at the trimmed collective
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+    const hhcloop::TransferResult T0 = transfer == Transfer::increments
+                                           ? hhcloop::transfer_matrix_increments(plant, zero, 1.0 / 3.0)
+                                           : hhcloop::transfer_matrix_exact(plant, zero, 1e-3);
+    if (!T0.converged) {
+      state.SkipWithError(("response did not converge: " + T0.diagnostics.failure).c_str());
       return;
     }
+    transfer_ms += cpu_ms_since(t0);
+    t0 = cpu_now();
+    const auto res = hhcloop::run_closed_loop(plant, lo, &T0.T);
+    if (!res.converged) {
+      state.SkipWithError(("response did not converge: " + res.diagnostics.failure).c_str());
+      return;
+    }
+    loop_ms += cpu_ms_since(t0);
+    responses += plant.responses();
+    const auto& b0 = res.evaluations.front().loads;
+    const auto& bl = res.evaluations.back().loads;
+    for (std::size_t k = 0; k < 3; ++k) pct[k] = 100.0 * bl.hub[k].peak_to_peak / b0.hub[k].peak_to_peak;
+    benchmark::DoNotOptimize(res.T_initial.data());
   }
   using C = benchmark::Counter;
   state.counters["trim_ms"] = C(trim_ms, C::kAvgIterations);

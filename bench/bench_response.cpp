@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/periodic.hpp"
@@ -17,9 +18,7 @@ using namespace hhc;
 constexpr double kDeg = M_PI / 180.0;
 
 struct Fixture {
-  Case c = load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml");
-  Blade b = structure::apply_frequency_targets(c);
-  structure::ModeSet modes = structure::compute_modes(b, c.discretization.elements, c.discretization.modes, 8 * kDeg);
+  analysis::RotorAnalysis rotor{load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml")};
   response::Controls ctl() const {
     response::Controls x;
     x.mu = 0.3, x.theta0 = 8 * kDeg, x.theta1s = -5 * kDeg, x.theta1c = 1.5 * kDeg, x.lambda = 0.02;
@@ -36,11 +35,12 @@ void response_floquet(benchmark::State& state, response::JacobianMode mode, int 
   const auto& f = fixture();
   response::ModelOptions mo;
   mo.aero = response::AeroModel::unsteady;
-  response::BladeModel model(f.c, f.b, f.modes, mo);
+  const auto mm = f.rotor.model(8 * kDeg, mo);
+  const response::BladeModel& model = *mm.model;
   response::ResponseOptions ro;
   ro.jacobian = mode;
   ro.tabulate = tabulate;
-  const auto labels = response::mode_labels(f.modes);
+  const auto& labels = mm.labels;
   int iterations = 0;
   for (auto _ : state) {
     auto r = response::solve_periodic(model, f.ctl(), ro, labels);
@@ -57,11 +57,9 @@ void BM_ResponseFloquet_Analytic_NoTable(benchmark::State& s) { response_floquet
 
 void BM_HubLoads(benchmark::State& state) {
   const auto& f = fixture();
-  response::ModelOptions mo;
-  response::BladeModel model(f.c, f.b, f.modes, mo);
-  const auto r = response::solve_periodic(model, f.ctl(), response::ResponseOptions{}, response::mode_labels(f.modes));
+  const auto s = f.rotor.response(f.ctl(), response::ModelOptions{}, response::ResponseOptions{});
   for (auto _ : state) {
-    auto h = hubloads::compute_hub_loads(f.c, model, f.ctl(), r);
+    auto h = f.rotor.hub_loads(s);
     benchmark::DoNotOptimize(h.CT);
   }
 }

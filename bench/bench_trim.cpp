@@ -2,13 +2,14 @@
 // scripts/perf.sh). What `hhcsim trim cases/soft_inplane.toml --mu 0.3 [--aero quasisteady]` runs,
 // with the CLI defaults (trim::FullTrimOptions{}, response::ModelOptions{} but the aerodynamics):
 //   FullTrim/<aero>   the full propulsive trim (section 3.3.3) at mu = 0.3 from the default start
-//   CaseSetup         load_case + structure::apply_frequency_targets (done once per command)
+//   CaseSetup         load_case + analysis::RotorAnalysis (the frequency tuning; done once per command)
 // Counters: responses = converged responses of the reduced model per trim, residual = final scaled
 // residual norm. A trim that does not converge is reported as an error, never timed.
 #include <benchmark/benchmark.h>
 
 #include <string>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/structure/modes.hpp"
 #include "hhc/trim/full_trim.hpp"
@@ -19,9 +20,10 @@ using namespace hhc;
 
 std::string case_path() { return std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml"; }
 
+// After the first iteration the analysis's cache holds the reduced model's modes at the theta_0
+// the trim tries (a cold trim also solves one 2-element eigenproblem per theta_0).
 struct Fixture {
-  Case c = load_case(case_path());
-  Blade b = structure::apply_frequency_targets(c);
+  analysis::RotorAnalysis rotor{load_case(case_path())};
 };
 
 const Fixture& fixture() {
@@ -36,7 +38,7 @@ void full_trim(benchmark::State& state, response::AeroModel aero) {
   int evaluations = 0;
   double residual = 0.0;
   for (auto _ : state) {
-    const auto r = trim::full_trim(f.c, f.b, 0.3, o);
+    const auto r = f.rotor.full_trim(0.3, o);
     if (!r.converged) {
       state.SkipWithError(("trim did not converge: " + r.failure).c_str());
       return;
@@ -55,9 +57,8 @@ void BM_FullTrim_Unsteady(benchmark::State& s) { full_trim(s, response::AeroMode
 void BM_CaseSetup(benchmark::State& state) {
   const std::string path = case_path();
   for (auto _ : state) {
-    Case c = load_case(path);
-    Blade b = structure::apply_frequency_targets(c);
-    benchmark::DoNotOptimize(&b);
+    const analysis::RotorAnalysis rotor(load_case(path));
+    benchmark::DoNotOptimize(&rotor);
     benchmark::ClobberMemory();
   }
 }

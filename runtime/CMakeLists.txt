@@ -19,6 +19,10 @@ file(GLOB HHCSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp
 if(HHCSIM_SOURCES)
   add_executable(hhcsim ${HHCSIM_SOURCES})
   target_link_libraries(hhcsim PRIVATE hhc_runtime CLI11::CLI11 hhc_warnings)
+  # The plotter of `hhcsim run`, started by argument vector from a path the build knows: the source
+  # tree's script (build tree) or its installed copy; no search relative to the executable.
+  target_compile_definitions(hhcsim PRIVATE HHC_PLOT_RUN_SOURCE="${PROJECT_SOURCE_DIR}/scripts/plot_run.py"
+    HHC_PLOT_RUN_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/hhc/scripts/plot_run.py")
 endif()
 
 # Install (docs/library.md): hhc::runtime and the public headers include/hhc/**; hhc/cli.hpp
@@ -28,4 +32,5 @@ install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/hhc DESTINATION ${CMAKE_IN
   FILES_MATCHING PATTERN "*.hpp" PATTERN "cli.hpp" EXCLUDE)
 if(TARGET hhcsim)
   install(TARGETS hhcsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hhc/scripts)
 endif()

@@ -1,8 +1,11 @@
 // Helpers for the response tests: build a blade model from inline case text.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/response/model.hpp"
 #include "hhc/response/periodic.hpp"
@@ -10,29 +13,35 @@
 
 namespace hhc::test_util {
 
+// A tuned rotor (analysis::RotorAnalysis) and its modes at one collective.
 struct Setup {
-  Case c;
-  Blade blade;
+  std::shared_ptr<const analysis::RotorAnalysis> rotor;
+  Case c;       // the case with the tuned blade (rotor->rotor_case())
+  Blade blade;  // the tuned blade
+  double collective = 0.0;
+  int n_modes = 0;
   structure::ModeSet modes;
   std::vector<std::string> labels;
+  // A blade model with `mo` on these modes.
+  response::ModalModel model(const response::ModelOptions& mo) const {
+    return rotor->model(collective, mo, c.discretization.elements, n_modes);
+  }
 };
 
+inline Setup setup_from_case(Case c, double collective = 0.0, int n_modes = -1) {
+  auto rotor = std::make_shared<const analysis::RotorAnalysis>(std::move(c));
+  const Case& tc = rotor->rotor_case();
+  const int nm = n_modes > 0 ? n_modes : tc.discretization.modes;
+  const auto ms = rotor->modes(collective, tc.discretization.elements, nm);
+  return Setup{rotor, tc, tc.blade, collective, nm, *ms, response::mode_labels(*ms)};
+}
+
 inline Setup setup_from_text(const std::string& toml, double collective = 0.0, int n_modes = -1) {
-  Case c = parse_case(toml, "<test case>");
-  Blade b = structure::apply_frequency_targets(c);
-  const int nm = n_modes > 0 ? n_modes : c.discretization.modes;
-  structure::ModeSet ms = structure::compute_modes(b, c.discretization.elements, nm, collective);
-  auto labels = response::mode_labels(ms);
-  return Setup{c, b, ms, labels};
+  return setup_from_case(parse_case(toml, "<test case>"), collective, n_modes);
 }
 
 inline Setup setup_from_file(const std::string& path, double collective = 0.0, int n_modes = -1) {
-  Case c = load_case(path);
-  Blade b = structure::apply_frequency_targets(c);
-  const int nm = n_modes > 0 ? n_modes : c.discretization.modes;
-  structure::ModeSet ms = structure::compute_modes(b, c.discretization.elements, nm, collective);
-  auto labels = response::mode_labels(ms);
-  return Setup{c, b, ms, labels};
+  return setup_from_case(load_case(path), collective, n_modes);
 }
 
 // A rigid flapping blade: articulated, no offset, uniform; lag restrained by a stiff hinge spring and

@@ -10,8 +10,10 @@
 #include <random>
 #include <string>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/control/control.hpp"
+#include "hhc/hhc/plant.hpp"
 #include "hhc/structure/modes.hpp"
 #include "hhc/trim/flap_trim.hpp"
 #include "control_test_util.hpp"
@@ -32,17 +34,51 @@ using hhc::test_util::randn;
 TEST(SolverFailures, FlapTrimWithImpossibleWeightIsNotConvergedInsteadOfThrowing) {
   Case c = load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml");
   c.rotor.weight_coefficient = 5.0;
-  const Blade blade = structure::apply_frequency_targets(c);
-  const auto modes = structure::compute_modes(blade, c.discretization.elements, c.discretization.modes, c.collective);
   trim::FlapTrimResult r;
-  ASSERT_NO_THROW(r = trim::flap_trim(c, blade, modes, 0.3));
+  ASSERT_NO_THROW(r = analysis::RotorAnalysis(c).flap_trim(0.3));
   EXPECT_FALSE(r.converged);
   EXPECT_NE(r.failure.find("fixed point"), std::string::npos) << r.failure;
   // The same rotor at the report's weight trims (the failure is the weight, not the set-up).
   c.rotor.weight_coefficient = 0.005;
-  const auto ok = trim::flap_trim(c, blade, modes, 0.3);
+  const auto ok = analysis::RotorAnalysis(c).flap_trim(0.3);
   EXPECT_TRUE(ok.converged) << ok.failure;
   EXPECT_TRUE(ok.failure.empty());
+}
+
+// The failure model (docs/architecture.md): a periodic response of the HHC plant that does not
+// converge is a result with converged = false and diagnostics, never an exception, in every function
+// that runs responses. One quasilinearization iteration with N_c = 1e-14 (Eqn 3.38) cannot converge
+// from the cold start (the first change is the whole response, O(1e-2)).
+TEST(SolverFailures, HhcPlantNonConvergenceIsAResultWithDiagnostics) {
+  const analysis::RotorAnalysis rotor(load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml"));
+  response::Controls ctl;
+  ctl.mu = 0.3, ctl.lambda = 0.02, ctl.theta0 = 0.14, ctl.theta1s = -0.09, ctl.theta1c = 0.026;
+  hhcloop::PlantOptions po;
+  po.model.aero = response::AeroModel::quasisteady;
+  po.response.max_iterations = 1;
+  po.response.tolerance = 1e-14;
+  po.response.floquet = false;
+  const auto plant = rotor.plant(ctl, po);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  hhcloop::PlantEvaluation e;
+  ASSERT_NO_THROW(e = plant->evaluate(zero));
+  EXPECT_FALSE(e.converged);
+  EXPECT_NE(e.diagnostics.failure.find("periodic response did not converge"), std::string::npos) << e.diagnostics.failure;
+  EXPECT_EQ(e.diagnostics.residual_history.size(), 1u);
+  EXPECT_EQ(e.diagnostics.theta_deg, zero);
+  EXPECT_TRUE(plant->history().empty());  // only converged evaluations are recorded
+  hhcloop::TransferResult t;
+  ASSERT_NO_THROW(t = hhcloop::transfer_matrix_increments(*plant, zero));
+  EXPECT_FALSE(t.converged);
+  EXPECT_FALSE(t.diagnostics.failure.empty());
+  hhcloop::ClosedLoopResult loop;
+  ASSERT_NO_THROW(loop = hhcloop::run_closed_loop(*plant, hhcloop::ClosedLoopOptions{}));
+  EXPECT_FALSE(loop.converged);
+  EXPECT_FALSE(loop.diagnostics.failure.empty());
+  hhcloop::AmplitudeSweep sweep;
+  ASSERT_NO_THROW(sweep = hhcloop::amplitude_sweep(*plant, 3, {0.0, 1.0}));
+  EXPECT_FALSE(sweep.converged);
+  EXPECT_TRUE(sweep.points.empty());
 }
 
 // A closed HHC loop on a plant whose transfer matrix is singular (rank 4 of 6): every controller

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/structure/modes.hpp"
 
@@ -892,11 +893,12 @@ std::uint64_t env_u64(const char* name, std::uint64_t def) {
 constexpr int kTuneMaxElements = 10;
 std::vector<std::string> check_after_load(const Case& c) {
   Problems pr;
-  const Blade blade = structure::apply_frequency_targets(c);
+  const analysis::RotorAnalysis rotor(c);
+  const Blade& blade = rotor.blade();
   check_blade(pr, blade, "tuned ");
   if (!pr.list.empty()) return pr.list;
   const int E = c.discretization.elements;
-  const auto modes = structure::compute_modes(blade, E, c.discretization.modes, c.collective);
+  const auto& modes = *rotor.modes(c.collective);
   for (const auto& m : modes.modes()) pr.finite(m.frequency_per_rev, "mode frequency");
   const auto unc = structure::uncoupled_fundamentals(blade, E);
   for (double f : {unc.lag, unc.flap, unc.torsion}) pr.finite(f, "uncoupled fundamental");

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/hhc/plant.hpp"
 #include "hhc/trim/full_trim.hpp"
@@ -49,24 +50,21 @@ BlockMagnitudes parts(const Eigen::MatrixXd& T, int i, int j) {
 }
 
 struct Fixture {
-  hhc::Case c;
-  hhc::Blade blade;
+  std::shared_ptr<const hhc::analysis::RotorAnalysis> rotor;
+  hhc::Case c;  // rotor->rotor_case(): the tuned case
   hhc::response::Controls trimmed;
 };
 
 Fixture trimmed_soft_inplane(hhc::response::AeroModel aero, double mu) {
   Fixture f;
-  f.c = hhc::load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml");
-  f.blade = hhc::structure::apply_frequency_targets(f.c);
+  f.rotor = std::make_shared<const hhc::analysis::RotorAnalysis>(
+      hhc::load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml"));
+  f.c = f.rotor->rotor_case();
   hhc::trim::FullTrimOptions fo;
   fo.model.aero = aero;
-  const auto t = hhc::trim::full_trim(f.c, f.blade, mu, fo);
+  const auto t = f.rotor->trim(hhc::analysis::TrimMethod::full, mu, fo);
   EXPECT_TRUE(t.converged) << t.failure;
-  f.trimmed.mu = mu;
-  f.trimmed.lambda = t.x.lambda;
-  f.trimmed.theta0 = t.x.theta0;
-  f.trimmed.theta1s = t.x.theta1s;
-  f.trimmed.theta1c = t.x.theta1c;
+  f.trimmed = f.rotor->controls(t);
   return f;
 }
 
@@ -138,8 +136,9 @@ TEST(hhcReportTables, BlocksHaveReflectionForm) {
 TEST(hhcOpenLoop, TransferMatrixStructureQuasisteady) {
   // Section 8.4 on our model: T by 1/3-degree increments (Eqn 8.2), soft-in-plane, mu = 0.3, QS.
   const auto f = trimmed_soft_inplane(hhc::response::AeroModel::quasisteady, 0.3);
-  NonlinearPlant plant(f.c, f.blade, f.trimmed, options(hhc::response::AeroModel::quasisteady, f.c));
+  NonlinearPlant plant(*f.rotor, f.trimmed, options(hhc::response::AeroModel::quasisteady, f.c));
   const auto inc = hhc::hhcloop::transfer_matrix_increments(plant, Eigen::VectorXd::Zero(6), 1.0 / 3.0);
+  ASSERT_TRUE(inc.converged) << inc.diagnostics.failure;
   ASSERT_EQ(inc.T.rows(), 6);
   ASSERT_EQ(inc.T.cols(), 6);
   // With theta of 6.88 and Z of 5.56/6.93 (both ordered sine, cosine) every block of OUR matrix is
@@ -181,7 +180,7 @@ TEST(hhcOpenLoop, TransferMatrixStructureQuasisteady) {
   // agree to the response tolerance) and every block has the report's reflection form.
   auto ro = options(hhc::response::AeroModel::quasisteady, f.c);
   ro.convention = hhc::hhcloop::HhcConvention::report;
-  NonlinearPlant rplant(f.c, f.blade, f.trimmed, ro);
+  NonlinearPlant rplant(*f.rotor, f.trimmed, ro);
   const auto rcen = hhc::hhcloop::transfer_matrix_central(rplant, Eigen::VectorXd::Zero(6), 0.02);
   Eigen::VectorXd d = Eigen::VectorXd::Ones(6);
   for (int k = 1; k < 6; k += 2) d(k) = -1.0;
@@ -210,10 +209,12 @@ TEST(hhcOpenLoop, LinearInThetaCcToThreeDegrees) {
   // Section 8.3: theta_cc from -1/3 to 3 deg in 2/3-degree steps; the 4/rev shear harmonics are
   // "quite linear over this range". Straight-line fit of each harmonic against theta_cc.
   const auto f = trimmed_soft_inplane(hhc::response::AeroModel::quasisteady, 0.3);
-  NonlinearPlant plant(f.c, f.blade, f.trimmed, options(hhc::response::AeroModel::quasisteady, f.c));
+  NonlinearPlant plant(*f.rotor, f.trimmed, options(hhc::response::AeroModel::quasisteady, f.c));
   std::vector<double> amps;
   for (int k = -1; k <= 9; k += 2) amps.push_back(k / 3.0);
-  const auto ev = hhc::hhcloop::amplitude_sweep(plant, 3, amps);
+  const auto sweep = hhc::hhcloop::amplitude_sweep(plant, 3, amps);
+  ASSERT_TRUE(sweep.converged) << sweep.diagnostics.failure;
+  const auto& ev = sweep.points;
   ASSERT_EQ(ev.size(), amps.size());
   const int n = static_cast<int>(amps.size());
   // Deviation of each harmonic from its straight-line fit, relative to the largest change of any
@@ -251,7 +252,7 @@ TEST(hhcClosedLoop, CautiousGlobalWithTheReportsNoiseInOurUnits) {
   // (measured lateral 8% at iteration 2; asserted > 2%).
   const auto f = trimmed_soft_inplane(hhc::response::AeroModel::quasisteady, 0.3);
   const auto run = [&](const hhc::control::KalmanNoise& noise) {
-    NonlinearPlant plant(f.c, f.blade, f.trimmed, options(hhc::response::AeroModel::quasisteady, f.c));
+    NonlinearPlant plant(*f.rotor, f.trimmed, options(hhc::response::AeroModel::quasisteady, f.c));
     hhc::hhcloop::ClosedLoopOptions o;
     o.controller = hhc::hhcloop::ControllerKind::cautious;
     o.mode = hhc::control::Model::kGlobal;
@@ -276,11 +277,12 @@ TEST(hhcClosedLoop, FixedGainQuasisteadyReducesShears) {
   // iterations". We obtain below 1% after ONE iteration and below 0.1% from the second; asserted:
   // the report's 2% at iteration 5, and our faster convergence (1% at iteration 1).
   const auto f = trimmed_soft_inplane(hhc::response::AeroModel::quasisteady, 0.3);
-  NonlinearPlant plant(f.c, f.blade, f.trimmed, options(hhc::response::AeroModel::quasisteady, f.c));
+  NonlinearPlant plant(*f.rotor, f.trimmed, options(hhc::response::AeroModel::quasisteady, f.c));
   hhc::hhcloop::ClosedLoopOptions o;
   o.controller = hhc::hhcloop::ControllerKind::fixed_gain;
   o.iterations = 5;
   const auto res = hhc::hhcloop::run_closed_loop(plant, o);
+  ASSERT_TRUE(res.converged) << res.diagnostics.failure;
   ASSERT_EQ(res.evaluations.size(), 6u);
   ASSERT_EQ(res.records.size(), 6u);
   EXPECT_EQ(res.evaluations[0].theta_deg.norm(), 0.0);  // iterations[0] is the baseline

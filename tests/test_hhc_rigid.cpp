@@ -42,8 +42,9 @@ struct Transfer {
 // Our T at theta = 0: the exact sensitivity (transfer_matrix_exact) and, optionally, central
 // differences (h = 0.01 deg) of the converged nonlinear response.
 Transfer our_transfer(const Condition& k, bool central) {
-  auto s = hhc::test_util::setup_from_text(hhc::test_util::rigid_flap_case(k.lock));
-  s.c.discretization.modes = k.modes;
+  hhc::Case c = hhc::parse_case(hhc::test_util::rigid_flap_case(k.lock), "<test case>");
+  c.discretization.modes = k.modes;
+  const hhc::analysis::RotorAnalysis rotor(c);
   hhc::response::Controls ctl;
   ctl.mu = k.mu;
   ctl.lambda = k.lambda;
@@ -57,14 +58,13 @@ Transfer our_transfer(const Condition& k, bool central) {
   po.response.harmonics = k.harmonics;
   po.response.tolerance = 1e-10;  // N_c: central differences over 0.02 deg resolve T to ~1e-8 relative
   po.response.floquet = false;
-  hhc::hhcloop::NonlinearPlant plant(s.c, s.blade, ctl, po);
+  hhc::hhcloop::NonlinearPlant plant(rotor, ctl, po);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
   Transfer t;
   t.exact = hhc::hhcloop::transfer_matrix_exact(plant, zero).T;
   if (central) t.central = hhc::hhcloop::transfer_matrix_central(plant, zero, 0.01).T;
-  t.semichord = 0.5 * s.c.blade.chord_over_R;
-  const hhc::response::BladeModel model(s.c, s.blade, s.modes, po.model);
-  t.Ib = model.Ib();
+  t.semichord = 0.5 * rotor.blade().chord_over_R;
+  t.Ib = rotor.model(0.0, po.model).model->Ib();
   return t;
 }
 

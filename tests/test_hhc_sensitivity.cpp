@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/hhc/plant.hpp"
 #include "hhc/response/sensitivity.hpp"
@@ -15,16 +16,17 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct BladeSetup {
-  hhc::Case c;
-  hhc::Blade blade;
+  std::shared_ptr<const hhc::analysis::RotorAnalysis> rotor;
+  hhc::Case c;  // the tuned case
   hhc::response::Controls ctl;
 };
 
 // Given controls (no trim): theta0 8 deg, theta1s -5, theta1c 1.5, lambda 0.02, mu 0.3.
 BladeSetup setup() {
   BladeSetup s;
-  s.c = hhc::load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml");
-  s.blade = hhc::structure::apply_frequency_targets(s.c);
+  s.rotor = std::make_shared<const hhc::analysis::RotorAnalysis>(
+      hhc::load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml"));
+  s.c = s.rotor->rotor_case();
   s.ctl.mu = 0.3;
   s.ctl.lambda = 0.02;
   s.ctl.theta0 = 8.0 * kDeg;
@@ -38,11 +40,10 @@ BladeSetup setup() {
 // R_H and Q_y, Q_theta against central differences in H and y.
 void check_parameter_jacobians(hhc::response::AeroModel aero) {
   const BladeSetup s = setup();
-  const auto modes = hhc::structure::compute_modes(s.blade, s.c.discretization.elements, s.c.discretization.modes,
-                                                   s.ctl.theta0);
   hhc::response::ModelOptions mo;
   mo.aero = aero;
-  const hhc::response::BladeModel model(s.c, s.blade, modes, mo);
+  const auto mm = s.rotor->model(s.ctl.theta0, mo);
+  const hhc::response::BladeModel& model = *mm.model;
   const int m = model.modes(), ns = static_cast<int>(model.stations().size());
   Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(m, 0.01, -0.02), yd = Eigen::VectorXd::LinSpaced(m, -0.005, 0.01),
                   ydd = Eigen::VectorXd::LinSpaced(m, 0.002, -0.003);
@@ -132,7 +133,7 @@ Comparison compare(int harmonics, int tabulate, int samples) {
   // (Eqn 3.38, on y entries of O(1e-2)) over 2h = 0.02 deg is ~1e-8 per degree, 5e-7 of max|T|.
   po.response.tolerance = 1e-10;
   po.response.floquet = false;
-  hhc::hhcloop::NonlinearPlant plant(s.c, s.blade, s.ctl, po);
+  hhc::hhcloop::NonlinearPlant plant(*s.rotor, s.ctl, po);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
   hhc::hhcloop::ExactTransferInfo info;
   const auto ex = hhc::hhcloop::transfer_matrix_exact(plant, zero, 1e-3, &info);

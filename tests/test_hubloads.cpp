@@ -50,7 +50,7 @@ harmonics = 5
 struct Run {
   explicit Run(test_util::Setup&& x) : s(std::move(x)) {}
   test_util::Setup s;
-  std::unique_ptr<BladeModel> model, hub;
+  std::shared_ptr<const BladeModel> model, hub;
   Controls c;
   ResponseResult r;
 };
@@ -60,8 +60,8 @@ std::unique_ptr<Run> run(const std::string& text, double mu) {
   auto out = std::make_unique<Run>(test_util::setup_from_text(text, th0));
   ModelOptions mo;
   mo.aero = AeroModel::quasisteady;
-  out->model = std::make_unique<BladeModel>(out->s.c, out->s.blade, out->s.modes, mo);
-  out->hub = std::make_unique<BladeModel>(out->s.c, out->s.blade, out->s.modes, mo);  // same stations
+  out->model = out->s.model(mo).model;
+  out->hub = out->s.model(mo).model;  // same stations
   out->c.mu = mu, out->c.theta0 = th0, out->c.theta1s = -5 * kDeg, out->c.theta1c = 1.5 * kDeg, out->c.lambda = 0.02;
   out->c.hhc_frequency = out->s.c.rotor.blades;
   ResponseOptions ro;

@@ -75,7 +75,8 @@ FlapResult rigid_flap(double mu, ReverseFlow rf, double lock) {
   mo.aero = AeroModel::quasisteady;
   mo.apparent_mass = false;
   mo.reverse_flow = rf;
-  BladeModel model(s.c, s.blade, s.modes, mo);
+  const auto mm = s.model(mo);
+  const BladeModel& model = *mm.model;
   Controls c;
   c.mu = mu;
   ResponseOptions ro;
@@ -146,7 +147,8 @@ TEST(ResponseFloquet, HoverLimit) {
     for (AeroModel a : {AeroModel::quasisteady, AeroModel::unsteady}) {
       ModelOptions mo;
       mo.aero = a;
-      BladeModel model(s.c, s.blade, s.modes, mo);
+      const auto mm = s.model(mo);
+      const BladeModel& model = *mm.model;
       Controls c;
       c.theta0 = th0;
       c.lambda = 0.05;
@@ -176,7 +178,8 @@ TEST(ResponseJacobian, AnalyticEqualsFiniteDifference) {
   auto s = test_util::setup_from_file(kSoft, th0);
   ModelOptions mo;
   mo.aero = AeroModel::unsteady;
-  BladeModel model(s.c, s.blade, s.modes, mo);
+  const auto mm = s.model(mo);
+  const BladeModel& model = *mm.model;
   Controls c;
   c.mu = 0.3, c.theta0 = th0, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
   const auto w = mode_weights(s.modes);
@@ -204,12 +207,13 @@ TEST(ResponseModel, LinearizationEqualsFiniteElementMatrices) {
     Case c = load_case(kSoft);
     c.blade.properties.km2.scale(km_scale);
     c.blade.properties.km3.scale(km_scale);
-    Blade b = structure::apply_frequency_targets(c);
     const double th0 = 6 * kDeg;
-    auto ms = structure::compute_modes(b, c.discretization.elements, c.discretization.modes, th0);
+    const analysis::RotorAnalysis rotor(c);
     ModelOptions mo;
     mo.aerodynamics = false;
-    BladeModel model(c, b, ms, mo);
+    const auto mm = rotor.model(th0, mo);
+    const structure::ModeSet& ms = *mm.modes;
+    const BladeModel& model = *mm.model;
     Controls ctl;
     ctl.theta0 = th0;
     Evaluation ev;

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/structure/modes.hpp"
 
@@ -36,9 +37,8 @@ TEST(structure_cli, ModesJsonMatchesLibrary) {
   const std::string out = run("modes " + kSoft + " --json", &rc);
   ASSERT_EQ(rc, 0);
   const auto j = nlohmann::json::parse(out);
-  hhc::Case c = hhc::load_case(kSoft);
-  const hhc::Blade b = hhc::structure::apply_frequency_targets(c);
-  const auto ms = hhc::structure::compute_modes(b, 5, 6, 0.0);
+  const hhc::analysis::RotorAnalysis rotor(hhc::load_case(kSoft));
+  const auto& ms = *rotor.modes(0.0, 5, 6);
   ASSERT_EQ(j.at("modes").size(), 6u);
   for (int i = 0; i < 6; ++i) {
     const auto& m = j.at("modes").at(static_cast<std::size_t>(i));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/structure/modes.hpp"
 
@@ -23,10 +24,10 @@ struct Solved {
 };
 
 Solved solve(const std::string& name) {
-  Case c = load_case(case_path(name));
-  Blade b = apply_frequency_targets(c);
-  const int E = c.discretization.elements;
-  return Solved{c, b, uncoupled_fundamentals(b, E), compute_modes(b, E, c.discretization.modes, c.collective)};
+  const hhc::analysis::RotorAnalysis rotor(load_case(case_path(name)));
+  const Case& c = rotor.rotor_case();
+  return Solved{c, rotor.blade(), uncoupled_fundamentals(rotor.blade(), c.discretization.elements),
+                *rotor.modes(c.collective)};
 }
 
 // Tuned frequencies are solved to ~1e-14 relative by bisection; 1e-9 allows for its stopping rule.

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <string>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/structure/modes.hpp"
 #include "hhc/trim/flap_trim.hpp"
@@ -137,8 +138,10 @@ TEST(FlapTrimClassical, ElasticArticulatedModeEqualsRigidBlade) {
   b.properties.km2 = Distribution::uniform(0.0165);
   b.properties.km3 = Distribution::uniform(0.002);
   b.properties.cg_offset = Distribution::uniform(0.0);
-  const auto modes = structure::compute_modes(b, 5, 6, 0.0);
-  const auto fm = trim::first_flap_mode(modes);
+  Case cb = c;
+  cb.blade = b;  // no frequency targets: the analysis keeps this blade
+  const analysis::RotorAnalysis rotor(cb);
+  const auto fm = trim::first_flap_mode(*rotor.modes(0.0, 5, 6));
   EXPECT_NEAR(fm.frequency_per_rev, 1.0, 1e-9);
   FlapTrimOptions o;  // reverse flow, 10 harmonics
   o.small_angle = true;
@@ -194,9 +197,8 @@ struct SoftInplane {
 const SoftInplane& soft_inplane() {
   static const SoftInplane s = [] {
     Case c = load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml");
-    Blade b = structure::apply_frequency_targets(c);
-    auto m = structure::compute_modes(b, c.discretization.elements, c.discretization.modes, c.collective);
-    return SoftInplane{c, b, m};
+    const analysis::RotorAnalysis rotor(c);
+    return SoftInplane{rotor.rotor_case(), rotor.blade(), *rotor.modes(c.collective)};
   }();
   return s;
 }

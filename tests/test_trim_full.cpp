@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/structure/modes.hpp"
 #include "hhc/trim/full_trim.hpp"
 
@@ -14,12 +15,11 @@ const std::string kSoft = std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.tom
 }
 
 TEST(FullTrim, SoftInplaneResidualsBelowTolerance) {
-  const Case c = load_case(kSoft);
-  const Blade b = structure::apply_frequency_targets(c);
+  const analysis::RotorAnalysis rotor(load_case(kSoft));
   trim::FullTrimOptions o;
   o.model.aero = response::AeroModel::quasisteady;
   for (double mu : {0.0, 0.1, 0.2, 0.3, 0.4}) {
-    const auto r = trim::full_trim(c, b, mu, o);
+    const auto r = rotor.full_trim(mu, o);
     ASSERT_TRUE(r.converged) << "mu " << mu << ": " << r.failure;
     std::cout << "[measured] mu " << mu << ": theta0 " << r.x.theta0 * 180 / M_PI << " deg, theta1s "
               << r.x.theta1s * 180 / M_PI << ", theta1c " << r.x.theta1c * 180 / M_PI << ", lambda " << r.x.lambda
@@ -35,12 +35,11 @@ TEST(FullTrim, SoftInplaneResidualsBelowTolerance) {
 }
 
 TEST(FullTrim, UnsteadyAndQuasisteadyAgreeClosely) {
-  const Case c = load_case(kSoft);
-  const Blade b = structure::apply_frequency_targets(c);
+  const analysis::RotorAnalysis rotor(load_case(kSoft));
   trim::FullTrimOptions q, u;
   q.model.aero = response::AeroModel::quasisteady;
   u.model.aero = response::AeroModel::unsteady;
-  const auto rq = trim::full_trim(c, b, 0.3, q), ru = trim::full_trim(c, b, 0.3, u);
+  const auto rq = rotor.full_trim(0.3, q), ru = rotor.full_trim(0.3, u);
   ASSERT_TRUE(rq.converged && ru.converged);
   std::cout << "[measured] mu 0.3 QS vs unsteady: theta0 " << rq.x.theta0 * 180 / M_PI << " / " << ru.x.theta0 * 180 / M_PI
             << ", theta1s " << rq.x.theta1s * 180 / M_PI << " / " << ru.x.theta1s * 180 / M_PI << ", theta1c "

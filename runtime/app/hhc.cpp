@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
 #include "hhc/hhc/plant.hpp"
@@ -55,19 +56,13 @@ response::ModelOptions model_options(const HhcOptions& o) {
   return mo;
 }
 
-struct Setup {
-  Case c;
-  Blade blade;
-  std::unique_ptr<hhcloop::NonlinearPlant> plant;
-};
-
 // Full propulsive trim (section 3.3.3) at mu; returns false (and prints the diagnostics) if it fails.
-bool trim_at(const Case& c, const Blade& blade, double mu, const HhcOptions& o, response::Controls& ctl,
+bool trim_at(const analysis::RotorAnalysis& rotor, double mu, const HhcOptions& o, response::Controls& ctl,
              nlohmann::ordered_json& trim_j, nlohmann::ordered_json& fail_j) {
   trim::FullTrimOptions fo;
   fo.model = model_options(o);
   fo.verbose = o.verbose;
-  const auto t = trim::full_trim(c, blade, mu, fo);
+  const auto t = rotor.trim(analysis::TrimMethod::full, mu, fo);
   trim_j = {{"method", "full"}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg}, {"theta1s_deg", t.x.theta1s / kDeg},
             {"theta1c_deg", t.x.theta1c / kDeg}, {"lambda", t.x.lambda}, {"alpha_deg", t.x.alpha / kDeg},
             {"converged", t.converged}, {"residual_norm", t.residual_norm}};
@@ -78,12 +73,7 @@ bool trim_at(const Case& c, const Blade& blade, double mu, const HhcOptions& o, 
                                 {"lambda", t.x.lambda}, {"alpha_deg", t.x.alpha / kDeg}}}};
     return false;
   }
-  ctl = {};
-  ctl.mu = mu;
-  ctl.lambda = t.x.lambda;
-  ctl.theta0 = t.x.theta0;
-  ctl.theta1s = t.x.theta1s;
-  ctl.theta1c = t.x.theta1c;
+  ctl = rotor.controls(t);
   return true;
 }
 
@@ -160,9 +150,9 @@ int not_converged(const HhcOptions& o, const nlohmann::ordered_json& diag, const
   return 3;
 }
 
-nlohmann::ordered_json response_failure(const hhcloop::NotConverged& e) {
-  return {{"stage", "response"}, {"failure", e.what()}, {"residual_history", e.residual_history()},
-          {"last_iterate", {{"label", "HHC command whose response did NOT converge"}, {"theta_deg", vec(e.theta_deg())}}}};
+nlohmann::ordered_json response_failure(const hhcloop::PlantFailure& e) {
+  return {{"stage", "response"}, {"failure", e.failure}, {"residual_history", e.residual_history},
+          {"last_iterate", {{"label", "HHC command whose response did NOT converge"}, {"theta_deg", vec(e.theta_deg)}}}};
 }
 
 // --noise-scale: a finite number > 0, or "auto" (returned as 0: ClosedLoopOptions::noise_in_report_units).
@@ -184,13 +174,13 @@ int run_hhc(const HhcOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const hhcloop::ControllerKind kind = hhcloop::parse_controller(o.controller);  // InputError -> exit 2
   const double noise_scale = parse_noise_scale(o.noise_scale);                   // 0: auto
-  Case c = load_case(o.case_file);
-  const Blade blade = structure::apply_frequency_targets(c);
+  const analysis::RotorAnalysis rotor(load_case(o.case_file));
   response::Controls ctl;
   nlohmann::ordered_json trim_j, fail_j;
   if (o.verbose) std::cerr << fmt::format("hhcsim hhc: full trim at mu {}\n", o.mu);
-  if (!trim_at(c, blade, o.mu, o, ctl, trim_j, fail_j)) return not_converged(o, fail_j, "trim did not converge");
-  hhcloop::NonlinearPlant plant(c, blade, ctl, plant_options(o, c));
+  if (!trim_at(rotor, o.mu, o, ctl, trim_j, fail_j)) return not_converged(o, fail_j, "trim did not converge");
+  const auto plant_ptr = rotor.plant(ctl, plant_options(o, rotor.rotor_case()));
+  hhcloop::NonlinearPlant& plant = *plant_ptr;
   hhcloop::ClosedLoopOptions lo;
   lo.controller = kind;
   lo.mode = o.mode == "local" ? control::Model::kLocal : control::Model::kGlobal;
@@ -208,23 +198,24 @@ int run_hhc(const HhcOptions& o) {
   std::vector<hhcloop::PlantEvaluation> step_evals;
   nlohmann::ordered_json step_trim_j;
   Eigen::MatrixXd T_central;
-  try {
-    if (o.transfer == "central") {
-      if (o.verbose) std::cerr << "hhcsim hhc: initial T by central differences\n";
-      T_central = hhcloop::transfer_matrix_central(plant, Eigen::VectorXd::Zero(6), o.central_step).T;
-      res = hhcloop::run_closed_loop(plant, lo, &T_central);
-    } else {
-      res = hhcloop::run_closed_loop(plant, lo);
-    }
-    if (o.step_mu > 0.0) {
-      response::Controls ctl2;
-      if (!trim_at(c, blade, o.step_mu, o, ctl2, step_trim_j, fail_j))
-        return not_converged(o, fail_j, "trim at the step advance ratio did not converge");
-      plant.set_trim(ctl2);
-      step_records = hhcloop::continue_loop(plant, res.setup, res.records.back().theta, o.step_iterations, &step_evals);
-    }
-  } catch (const hhcloop::NotConverged& e) {
-    return not_converged(o, response_failure(e), e.what());
+  if (o.transfer == "central") {
+    if (o.verbose) std::cerr << "hhcsim hhc: initial T by central differences\n";
+    const auto cen = hhcloop::transfer_matrix_central(plant, Eigen::VectorXd::Zero(6), o.central_step);
+    if (!cen.converged) return not_converged(o, response_failure(cen.diagnostics), cen.diagnostics.failure);
+    T_central = cen.T;
+    res = hhcloop::run_closed_loop(plant, lo, &T_central);
+  } else {
+    res = hhcloop::run_closed_loop(plant, lo);
+  }
+  if (!res.converged) return not_converged(o, response_failure(res.diagnostics), res.diagnostics.failure);
+  if (o.step_mu > 0.0) {
+    response::Controls ctl2;
+    if (!trim_at(rotor, o.step_mu, o, ctl2, step_trim_j, fail_j))
+      return not_converged(o, fail_j, "trim at the step advance ratio did not converge");
+    plant.set_trim(ctl2);
+    auto cont = hhcloop::continue_loop(plant, res.setup, res.records.back().theta, o.step_iterations, &step_evals);
+    if (!cont.converged) return not_converged(o, response_failure(cont.diagnostics), cont.diagnostics.failure);
+    step_records = std::move(cont.records);
   }
   if (o.verbose)
     for (std::size_t i = 0; i < res.evaluations.size(); ++i) {
@@ -323,12 +314,12 @@ nlohmann::ordered_json block_form_json(const Eigen::MatrixXd& T) {
 }
 
 int run_open(const HhcOptions& o) {
-  Case c = load_case(o.case_file);
-  const Blade blade = structure::apply_frequency_targets(c);
+  const analysis::RotorAnalysis rotor(load_case(o.case_file));
   response::Controls ctl;
   nlohmann::ordered_json trim_j, fail_j;
-  if (!trim_at(c, blade, o.mu, o, ctl, trim_j, fail_j)) return not_converged(o, fail_j, "trim did not converge");
-  hhcloop::NonlinearPlant plant(c, blade, ctl, plant_options(o, c));
+  if (!trim_at(rotor, o.mu, o, ctl, trim_j, fail_j)) return not_converged(o, fail_j, "trim did not converge");
+  const auto plant_ptr = rotor.plant(ctl, plant_options(o, rotor.rotor_case()));
+  hhcloop::NonlinearPlant& plant = *plant_ptr;
   nlohmann::ordered_json j;
   j["case"] = o.case_file;
   j["mu"] = o.mu;
@@ -339,18 +330,22 @@ int run_open(const HhcOptions& o) {
   j["measurement_names"] = hhcloop::measurement_names(plant.options().objective);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
   std::string csv;
-  try {
+  // The first response that does not converge ends the study (exit 3 with its diagnostics).
+  const auto failed = [&](const hhcloop::PlantFailure& f) { return not_converged(o, response_failure(f), f.failure); };
+  {
     if (o.study == "transfer") {
       using Clock = std::chrono::steady_clock;
       auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
       auto t0 = Clock::now();
       const auto inc = hhcloop::transfer_matrix_increments(plant, zero, 1.0 / 3.0);
+      if (!inc.converged) return failed(inc.diagnostics);
       const double t_inc = since(t0);
       j["Z_baseline"] = vec(inc.Z_base);
       j["T_increments"] = matrix_json(inc.T);
       j["block_form"] = block_form_json(inc.T);
       t0 = Clock::now();
       const auto cen = hhcloop::transfer_matrix_central(plant, zero, o.central_step);
+      if (!cen.converged) return failed(cen.diagnostics);
       const double t_cen = since(t0);
       j["T_central"] = matrix_json(cen.T);
       j["central_step_deg"] = o.central_step;
@@ -358,10 +353,11 @@ int run_open(const HhcOptions& o) {
         // Exact T from the sensitivity of the periodic solution (issue 7): one linear periodic solve
         // for the six inputs (unsteady: fixed point on dH), dZ by a directional derivative of the
         // hub-load integration. Starts cold (no warm start) like the baseline of the increments.
-        hhcloop::NonlinearPlant fresh(c, blade, ctl, plant_options(o, c));
+        const auto fresh = rotor.plant(ctl, plant_options(o, rotor.rotor_case()));
         hhcloop::ExactTransferInfo info;
         t0 = Clock::now();
-        const auto ex = hhcloop::transfer_matrix_exact(fresh, zero, o.load_step, &info);
+        const auto ex = hhcloop::transfer_matrix_exact(*fresh, zero, o.load_step, &info);
+        if (!ex.converged) return failed(ex.diagnostics);
         const double t_ex = since(t0);
         j["T_exact"] = matrix_json(ex.T);
         j["load_step_deg"] = o.load_step;
@@ -384,13 +380,17 @@ int run_open(const HhcOptions& o) {
       csv = "channel,phase_deg";
       for (int i = 0; i < 6; ++i) csv += std::string(",pp_") + hubloads::hub_name(i);
       csv += "\n";
-      j["baseline"] = eval_json(plant.evaluate(zero));
+      const auto& base = plant.evaluate(zero);
+      if (!base.converged) return failed(base.diagnostics);
+      j["baseline"] = eval_json(base);
       std::vector<double> phases;
       for (double p = 0.0; p <= 360.0 + 1e-9; p += o.phase_step) phases.push_back(p);
       for (int ch = 0; ch < 3; ++ch) {
         if (o.channel >= 0 && ch != o.channel) continue;
         nlohmann::ordered_json pts = nlohmann::ordered_json::array();
-        for (const auto& p : hhcloop::phase_sweep(plant, ch, 1.0 / 3.0, phases)) {
+        const auto sweep = hhcloop::phase_sweep(plant, ch, 1.0 / 3.0, phases);
+        if (!sweep.converged) return failed(sweep.diagnostics);
+        for (const auto& p : sweep.points) {
           nlohmann::ordered_json e = eval_json(p.eval);
           e["phase_deg"] = p.phase_deg;
           pts.push_back(e);
@@ -405,7 +405,9 @@ int run_open(const HhcOptions& o) {
       for (int k = -1; k <= 9; k += 2) amps.push_back(k / 3.0);  // -1/3 .. 3 deg in 2/3 steps (8.3)
       nlohmann::ordered_json pts = nlohmann::ordered_json::array();
       csv = "theta_cc_deg,s_vt_s4,s_vt_c4,s_lt_s4,s_lt_c4,s_ln_s4,s_ln_c4,pp_vertical,pp_lateral,pp_longitudinal\n";
-      for (const auto& e : hhcloop::amplitude_sweep(plant, 3, amps)) {
+      const auto sweep = hhcloop::amplitude_sweep(plant, 3, amps);
+      if (!sweep.converged) return failed(sweep.diagnostics);
+      for (const auto& e : sweep.points) {
         pts.push_back(eval_json(e));
         csv += fmt::format("{:.6g}", e.theta_deg(3));
         for (Eigen::Index k = 0; k < 6; ++k) csv += fmt::format(",{:.10g}", e.Z(k));
@@ -414,8 +416,6 @@ int run_open(const HhcOptions& o) {
       }
       j["theta_cc_sweep"] = pts;
     }
-  } catch (const hhcloop::NotConverged& e) {
-    return not_converged(o, response_failure(e), e.what());
   }
   if (!o.csv.empty() && !csv.empty()) write_file_atomically(o.csv, csv);
   j["responses"] = plant.responses();

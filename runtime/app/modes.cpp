@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
 #include "hhc/structure/modes.hpp"
@@ -41,11 +42,12 @@ int run_modes(const ModesOptions& o) {
   }
   if (o.collective_deg < 1e299) c.collective = o.collective_deg * 3.14159265358979323846 / 180.0;
   for (const auto& n : c.notes) std::cerr << "hhcsim modes: " << n << "\n";
-  std::vector<std::string> notes;
-  const Blade blade = structure::apply_frequency_targets(c, &notes);
+  const analysis::RotorAnalysis rotor(c);
+  const std::vector<std::string>& notes = rotor.tuning_notes();
+  const Blade& blade = rotor.blade();
   for (const auto& n : notes) std::cerr << "hhcsim modes: " << n << "\n";
   const int E = c.discretization.elements;
-  const structure::ModeSet modes = structure::compute_modes(blade, E, c.discretization.modes, c.collective);
+  const structure::ModeSet& modes = *rotor.modes(c.collective);
   const structure::UncoupledFundamentals unc = structure::uncoupled_fundamentals(blade, E);
 
   if (!o.csv.empty()) {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
 #include "hhc/hubloads/hubloads.hpp"
@@ -82,13 +83,7 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
 }
 
 struct Built {
-  Case c;
-  Blade blade;
-  std::unique_ptr<structure::ModeSet> modes;
-  std::unique_ptr<response::BladeModel> model;
-  std::unique_ptr<response::BladeModel> hub_model;  // 16-point span integration (Eqn 5.45)
-  std::vector<std::string> labels;
-  std::vector<double> weights;
+  std::unique_ptr<analysis::RotorAnalysis> rotor;
   response::Controls controls;
 };
 
@@ -107,55 +102,34 @@ response::ModelOptions model_options(const SimOptions& o) {
 }
 
 // The trim of the given flight condition (flap: section 3.3.2; full: 3.3.3; hover: 3.10-3.14).
+// An empty `method` (no trim run: the controls were given) is an absent optional.
 struct TrimOutcome {
-  bool converged = false;
   std::string method;
-  trim::TrimVariables x;
-  double residual_norm = 0.0;
-  int evaluations = 0;
-  std::vector<double> residual_history;
-  std::string failure;
+  analysis::TrimSolution t;
 };
 
-TrimOutcome run_trim(const Case& c, const Blade& blade, double mu, const SimOptions& o, bool hover) {
-  TrimOutcome t;
-  t.method = hover ? "hover" : o.trim;
+TrimOutcome run_trim(const analysis::RotorAnalysis& rotor, double mu, const SimOptions& o, bool hover) {
   trim::FullTrimOptions fo;
   fo.model = model_options(o);
   if (fo.model.aero == response::AeroModel::typical_section) fo.model.aero = response::AeroModel::unsteady;
   fo.verbose = o.verbose;
-  if (hover) {
-    const auto r = trim::hover_trim(c, blade, fo);
-    t.converged = r.converged, t.x = r.x, t.residual_norm = r.residual_norm, t.evaluations = r.response_evaluations;
-    t.residual_history = r.residual_history, t.failure = r.failure;
-  } else if (o.trim == "full") {
-    const auto r = trim::full_trim(c, blade, mu, fo);
-    t.converged = r.converged, t.x = r.x, t.residual_norm = r.residual_norm, t.evaluations = r.response_evaluations;
-    t.residual_history = r.residual_history, t.failure = r.failure;
-  } else {
-    const auto modes = structure::compute_modes(blade, c.discretization.elements, c.discretization.modes, c.collective);
-    const auto r = trim::flap_trim(c, blade, modes, mu);
-    t.converged = r.converged;
-    t.x = {r.state.lambda, r.state.theta0, r.state.theta1s, r.state.theta1c, r.state.alpha};
-    t.residual_norm = r.residual_norm / c.rotor.weight_coefficient;
-    t.evaluations = r.iterations;
-    t.residual_history = r.residual_history, t.failure = r.failure;
-  }
-  return t;
+  const analysis::TrimMethod m =
+      hover ? analysis::TrimMethod::hover : o.trim == "full" ? analysis::TrimMethod::full : analysis::TrimMethod::flap;
+  return {analysis::to_string(m), rotor.trim(m, mu, fo)};
 }
 
-nlohmann::ordered_json trim_json(const TrimOutcome& t, double mu) {
-  return {{"method", t.method}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg}, {"theta1s_deg", t.x.theta1s / kDeg},
+nlohmann::ordered_json trim_json(const TrimOutcome& o, double mu) {
+  const analysis::TrimSolution& t = o.t;
+  return {{"method", o.method}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg}, {"theta1s_deg", t.x.theta1s / kDeg},
           {"theta1c_deg", t.x.theta1c / kDeg}, {"lambda", t.x.lambda}, {"alpha_deg", t.x.alpha / kDeg},
           {"converged", t.converged}, {"residual_norm", t.residual_norm}, {"response_evaluations", t.evaluations}};
 }
 
 Built build(const SimOptions& o, bool hover, TrimOutcome* trimmed) {
   Built b;
-  b.c = load_case(o.case_file);
-  std::vector<std::string> notes;
-  b.blade = structure::apply_frequency_targets(b.c, &notes);
-  for (const auto& n : notes)
+  b.rotor = std::make_unique<analysis::RotorAnalysis>(load_case(o.case_file));
+  const Case& c = b.rotor->rotor_case();
+  for (const auto& n : b.rotor->tuning_notes())
     if (o.verbose) std::cerr << "hhcsim: " << n << "\n";
   // Given controls replace the trim as a set (docs/contracts.md): a cyclic or an inflow without the
   // collective would otherwise be silently ignored by the trim.
@@ -168,35 +142,20 @@ Built build(const SimOptions& o, bool hover, TrimOutcome* trimmed) {
                          "--theta0-deg as well (given controls replace the trim; without any of them the rotor is trimmed)");
   }
   b.controls.mu = hover ? 0.0 : o.mu;
-  b.controls.hhc_frequency = b.c.rotor.blades;
+  b.controls.hhc_frequency = c.rotor.blades;
   if (o.theta0_deg >= kUnset) {
     // No controls given: trim (the full trim by default).
-    *trimmed = run_trim(b.c, b.blade, b.controls.mu, o, hover);
-    if (!trimmed->converged) return b;
-    b.controls.theta0 = trimmed->x.theta0;
-    // In hover the cyclic of the trim is zero by symmetry (to round-off); set it exactly.
-    b.controls.theta1s = hover ? 0.0 : trimmed->x.theta1s;
-    b.controls.theta1c = hover ? 0.0 : trimmed->x.theta1c;
-    b.controls.lambda = trimmed->x.lambda;
+    *trimmed = run_trim(*b.rotor, b.controls.mu, o, hover);
+    if (!trimmed->t.converged) return b;
+    b.controls = b.rotor->controls(trimmed->t);
+    b.controls.mu = hover ? 0.0 : o.mu;
   } else {
     b.controls.theta0 = o.theta0_deg * kDeg;
     b.controls.theta1s = hover || o.theta1s_deg >= kUnset ? 0.0 : o.theta1s_deg * kDeg;
     b.controls.theta1c = hover || o.theta1c_deg >= kUnset ? 0.0 : o.theta1c_deg * kDeg;
     // Momentum theory in hover, T = W: lambda = sqrt(C_W / 2) (when not given).
-    b.controls.lambda = o.lambda < kUnset ? o.lambda : std::sqrt(b.c.rotor.weight_coefficient / 2.0);
+    b.controls.lambda = o.lambda < kUnset ? o.lambda : std::sqrt(c.rotor.weight_coefficient / 2.0);
   }
-  // Modes at the collective pitch (section 3.1, recomputed when trim changes it).
-  b.modes = std::make_unique<structure::ModeSet>(
-      structure::compute_modes(b.blade, b.c.discretization.elements, b.c.discretization.modes, b.controls.theta0));
-  const response::ModelOptions mo = model_options(o);
-  b.model = std::make_unique<response::BladeModel>(b.c, b.blade, *b.modes, mo);
-  if (o.hub_quadrature == "report16") {
-    response::ModelOptions mh = mo;
-    mh.span_gauss_points = 16;  // Eqn 5.45 as printed
-    b.hub_model = std::make_unique<response::BladeModel>(b.c, b.blade, *b.modes, mh);
-  }
-  b.labels = response::mode_labels(*b.modes);
-  b.weights = response::mode_weights(*b.modes);
   return b;
 }
 
@@ -234,12 +193,13 @@ nlohmann::ordered_json options_json(const SimOptions& o) {
 }
 
 // A trim that did not converge: exit 3 with diagnostics only (the last iterate labelled as such).
-int report_trim_failure(const SimOptions& o, const TrimOutcome& t, double mu) {
+int report_trim_failure(const SimOptions& o, const TrimOutcome& to, double mu) {
+  const analysis::TrimSolution& t = to.t;
   nlohmann::ordered_json j;
   j["case"] = o.case_file;
   j["mu"] = mu >= kUnset ? 0.0 : mu;
   j["converged"] = false;
-  j["diagnostics"] = {{"stage", "trim"}, {"method", t.method}, {"failure", t.failure},
+  j["diagnostics"] = {{"stage", "trim"}, {"method", to.method}, {"failure", t.failure},
                       {"residual_history", t.residual_history},
                       {"last_iterate", {{"label", "last trim iterate, NOT a trimmed state"},
                                         {"theta0_deg", t.x.theta0 / kDeg}, {"theta1s_deg", t.x.theta1s / kDeg},
@@ -253,10 +213,11 @@ int report_trim_failure(const SimOptions& o, const TrimOutcome& t, double mu) {
 int run_hover(const SimOptions& o) {
   TrimOutcome trimmed;
   Built b = build(o, true, &trimmed);
-  if (!trimmed.method.empty() && !trimmed.converged) return report_trim_failure(o, trimmed, o.mu);
+  if (!trimmed.method.empty() && !trimmed.t.converged) return report_trim_failure(o, trimmed, o.mu);
   response::HoverOptions ho;
   ho.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
-  const auto r = response::solve_hover(*b.model, b.controls, ho, b.labels, b.weights);
+  const auto hs = b.rotor->hover(b.controls, model_options(o), ho);
+  const auto& r = hs.result;
   nlohmann::ordered_json j;
   j["case"] = o.case_file;
   j["options"] = options_json(o);
@@ -295,9 +256,9 @@ int run_hover(const SimOptions& o) {
 int run_response(const SimOptions& o) {
   TrimOutcome trimmed;
   Built b = build(o, false, &trimmed);
-  if (!trimmed.method.empty() && !trimmed.converged) return report_trim_failure(o, trimmed, o.mu);
+  if (!trimmed.method.empty() && !trimmed.t.converged) return report_trim_failure(o, trimmed, o.mu);
   response::ResponseOptions ro;
-  ro.harmonics = o.harmonics > 0 ? o.harmonics : b.c.discretization.harmonics;
+  ro.harmonics = o.harmonics > 0 ? o.harmonics : b.rotor->rotor_case().discretization.harmonics;
   ro.tolerance = o.convergence == "norm" ? o.tolerance : 1e300;
   ro.convergence = o.convergence == "norm" ? response::Convergence::norm : response::Convergence::sum;
   if (o.convergence == "sum") ro.delta = o.tolerance == 1e-6 ? 0.5 : o.tolerance;  // the report's DELTA = 0.5 %
@@ -305,7 +266,8 @@ int run_response(const SimOptions& o) {
   ro.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
   ro.tabulate = o.tabulate;
   ro.verbose = o.verbose;
-  const auto r = response::solve_periodic(*b.model, b.controls, ro, b.labels, nullptr, b.weights);
+  const auto rs = b.rotor->response(b.controls, model_options(o), ro);
+  const auto& r = rs.result;
   nlohmann::ordered_json j;
   j["case"] = o.case_file;
   j["mu"] = o.mu;
@@ -338,7 +300,7 @@ int run_response(const SimOptions& o) {
   for (int k = 0; k < r.y.rows(); ++k) {
     std::vector<double> row(r.y.c.row(k).data(), r.y.c.row(k).data() + 0);
     for (int c = 0; c < r.y.c.cols(); ++c) row.push_back(r.y.c(k, c));
-    harm.push_back({{"mode", k + 1}, {"dominant", b.labels[static_cast<std::size_t>(k)]}, {"coefficients", row}});
+    harm.push_back({{"mode", k + 1}, {"dominant", rs.modal.labels[static_cast<std::size_t>(k)]}, {"coefficients", row}});
   }
   j["generalized_coordinates"] = harm;
   // Tip response: harmonics of tip flap w, lag v and torsion phi (nondimensional by l; phi rad).
@@ -347,7 +309,7 @@ int run_response(const SimOptions& o) {
     r.y.eval(psi, &y, nullptr, nullptr);
     double w = 0, v = 0, phi = 0;
     for (int k = 0; k < r.y.rows(); ++k) {
-      const auto s = b.modes->eval(k, 1.0);
+      const auto s = rs.modal.modes->eval(k, 1.0);
       w += y(k) * s.w, v += y(k) * s.v, phi += y(k) * s.phi;
     }
     return std::array<double, 3>{w, v, phi};
@@ -366,7 +328,8 @@ int run_response(const SimOptions& o) {
     j["tip_response"][names[i]] = row;
   }
   // Hub loads by force integration (Chapter V), normalized by I_b (5.59).
-  const auto hl = hubloads::compute_hub_loads(b.c, b.hub_model ? *b.hub_model : *b.model, b.controls, r);
+  const auto hl = b.rotor->hub_loads(
+      rs, o.hub_quadrature == "report16" ? analysis::HubQuadrature::report16 : analysis::HubQuadrature::eom);
   for (int i = 0; i < 6; ++i) j["hub_loads"][hubloads::hub_name(i)] = harmonics_json(hl.hub[static_cast<std::size_t>(i)]);
   j["CT"] = hl.CT;
   j["CP"] = hl.CP;
@@ -396,18 +359,18 @@ int run_response(const SimOptions& o) {
 }
 
 int run_trim_command(const SimOptions& o) {
-  Case c = load_case(o.case_file);
-  const Blade blade = structure::apply_frequency_targets(c);
-  const TrimOutcome t = run_trim(c, blade, o.mu, o, o.mu == 0.0 && o.trim == "full");
-  nlohmann::ordered_json j = trim_json(t, o.mu);
+  const analysis::RotorAnalysis rotor(load_case(o.case_file));
+  const TrimOutcome to = run_trim(rotor, o.mu, o, o.mu == 0.0 && o.trim == "full");
+  const analysis::TrimSolution& t = to.t;
+  nlohmann::ordered_json j = trim_json(to, o.mu);
   j["case"] = o.case_file;
-  if (!t.converged) return report_trim_failure(o, t, o.mu);
+  if (!t.converged) return report_trim_failure(o, to, o.mu);
   j["residual_history"] = t.residual_history;
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fmt::format("{} trim at mu {:.3f}: theta0 {:.4f}  theta1s {:.4f}  theta1c {:.4f} deg  lambda {:.5f}  alpha {:.4f} deg  ({} evaluations, residual {:.1e})\n",
-                             t.method, o.mu, t.x.theta0 / kDeg, t.x.theta1s / kDeg, t.x.theta1c / kDeg, t.x.lambda,
+                             to.method, o.mu, t.x.theta0 / kDeg, t.x.theta1s / kDeg, t.x.theta1c / kDeg, t.x.lambda,
                              t.x.alpha / kDeg, t.evaluations, t.residual_norm);
   }
   return 0;

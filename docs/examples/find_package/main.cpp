@@ -10,10 +10,8 @@
 #include <vector>
 
 #include "generated/kernels.hpp"  // hhc::kernels: the generated kernels with analytic Jacobians
+#include "hhc/analysis/rotor_analysis.hpp"  // hhc::analysis::RotorAnalysis: case -> tuned blade -> modes -> models
 #include "hhc/case.hpp"
-#include "hhc/response/model.hpp"
-#include "hhc/response/periodic.hpp"
-#include "hhc/structure/modes.hpp"
 
 namespace {
 
@@ -21,11 +19,10 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 int run(const std::string& case_file) {
   // 1. The case file and its frequency targets (the tuned blade), then the rotating modes.
-  const hhc::Case c = hhc::load_case(case_file);
-  const hhc::Blade blade = hhc::structure::apply_frequency_targets(c);
+  const hhc::analysis::RotorAnalysis rotor(hhc::load_case(case_file));
+  const hhc::Case& c = rotor.rotor_case();
   const int elements = c.discretization.elements;
-  const hhc::structure::ModeSet modes =
-      hhc::structure::compute_modes(blade, elements, c.discretization.modes, c.collective);
+  const hhc::structure::ModeSet& modes = *rotor.modes(c.collective);
   std::printf("case: %s\n", case_file.c_str());
   std::printf("elements: %d  collective_deg: %.6f\n", elements, c.collective / kDeg);
   double first_lag = NAN;
@@ -73,15 +70,11 @@ int run(const std::string& case_file) {
   controls.theta1c = 1.5 * kDeg;
   controls.lambda = 0.02;
   controls.hhc_frequency = c.rotor.blades;
-  const hhc::structure::ModeSet rmodes =
-      hhc::structure::compute_modes(blade, elements, c.discretization.modes, controls.theta0);
   hhc::response::ModelOptions mo;
   mo.aero = hhc::response::AeroModel::quasisteady;
-  const hhc::response::BladeModel model(c, blade, rmodes, mo);
   hhc::response::ResponseOptions ro;
   ro.harmonics = c.discretization.harmonics;
-  const auto r = hhc::response::solve_periodic(model, controls, ro, hhc::response::mode_labels(rmodes), nullptr,
-                                               hhc::response::mode_weights(rmodes));
+  const auto r = rotor.response(controls, mo, ro).result;
   if (!r.converged) {
     std::fprintf(stderr, "hhc_modes_example: periodic response did not converge: %s\n", r.failure.c_str());
     return 3;

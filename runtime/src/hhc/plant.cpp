@@ -10,6 +10,19 @@ namespace hhc::hhcloop {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
+
+// Unwinds a control::Plant callback (identify_by_perturbation, HhcLoop) when a response does not
+// converge; never leaves this file: the functions that run the callbacks return it as a result.
+struct Failed {
+  PlantFailure f;
+};
+
+// Z of a converged evaluation, or Failed.
+Eigen::VectorXd measure_or_unwind(NonlinearPlant& plant, const Eigen::VectorXd& theta_deg) {
+  const PlantEvaluation& e = plant.evaluate(theta_deg);
+  if (!e.converged) throw Failed{e.diagnostics};
+  return e.Z;
+}
 }  // namespace
 
 int measurement_size(Objective o) { return o == Objective::shears ? 6 : 12; }
@@ -58,22 +71,18 @@ BlockParts block_parts(const Eigen::MatrixXd& T, int load, int channel) {
   return b;
 }
 
-NonlinearPlant::NonlinearPlant(const Case& c, const Blade& tuned_blade, const response::Controls& trimmed,
+NonlinearPlant::NonlinearPlant(const response::ModelSource& rotor, const response::Controls& trimmed,
                                PlantOptions options)
-    : case_(c), blade_(tuned_blade), trim_(trimmed), opt_(std::move(options)) {
+    : rotor_(&rotor), case_(rotor.rotor_case()), trim_(trimmed), opt_(std::move(options)) {
   trim_.hhc = {};
   trim_.hhc_frequency = control::default_hhc_frequency(case_.rotor.blades);
   build_models();
 }
 
 void NonlinearPlant::build_models() {
-  modes_ = std::make_unique<structure::ModeSet>(structure::compute_modes(
-      blade_, case_.discretization.elements, case_.discretization.modes, trim_.theta0));
   // The hub loads use the stations and acceleration of the equations of motion, as `hhcsim response`
   // and the trim do (docs/hubloads.md: the 16-point rule of 5.45 breaks their equilibrium).
-  model_ = std::make_unique<response::BladeModel>(case_, blade_, *modes_, opt_.model);
-  labels_ = response::mode_labels(*modes_);
-  weights_ = response::mode_weights(*modes_);
+  modal_ = rotor_->model(trim_.theta0, opt_.model);
   have_previous_ = false;
 }
 
@@ -84,19 +93,19 @@ void NonlinearPlant::set_trim(const response::Controls& trimmed) {
   build_models();
 }
 
-// A converged, warm-started response at the given controls (NotConverged otherwise).
-response::ResponseResult NonlinearPlant::solve(const response::Controls& ctl, const Eigen::VectorXd& theta_deg) {
+bool NonlinearPlant::solve(const response::Controls& ctl, const Eigen::VectorXd& theta_deg, response::ResponseResult& r,
+                           PlantFailure& failure) {
   const response::FourierSeries* init = (opt_.warm_start && have_previous_) ? &previous_ : nullptr;
-  auto r = response::solve_periodic(*model_, ctl, opt_.response, labels_, init, weights_);
+  r = response::solve_periodic(*modal_.model, ctl, opt_.response, modal_.labels, init, modal_.weights);
   ++responses_;
   if (!r.converged) {
-    std::vector<double> norms;
-    for (const auto& h : r.history) norms.push_back(h.norm);
-    throw NotConverged("periodic response did not converge: " + r.failure, norms, theta_deg);
+    failure = {"periodic response did not converge: " + r.failure, {}, theta_deg};
+    for (const auto& h : r.history) failure.residual_history.push_back(h.norm);
+    return false;
   }
   previous_ = r.y;
   have_previous_ = true;
-  return r;
+  return true;
 }
 
 const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg) {
@@ -105,10 +114,21 @@ const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg
   response::Controls ctl = trim_;
   const control::HhcInputLayout layout;
   ctl.hhc = layout.unpack(to_printed(theta_deg, opt_.convention) * kDeg);
-  const auto r = solve(ctl, theta_deg);
+  response::ResponseResult r;
+  PlantFailure failure;
+  if (!solve(ctl, theta_deg, r, failure)) {
+    failed_ = PlantEvaluation{};
+    failed_.theta_deg = theta_deg;
+    failed_.mu = trim_.mu;
+    failed_.response_iterations = r.iterations;
+    failed_.converged = false;
+    failed_.diagnostics = std::move(failure);
+    failed_.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return failed_;
+  }
   PlantEvaluation e;
   e.theta_deg = theta_deg;
-  e.loads = hubloads::compute_hub_loads(case_, *model_, ctl, r);
+  e.loads = hubloads::compute_hub_loads(case_, *modal_.model, ctl, r);
   e.Z = measure_harmonics(e.loads, opt_.objective);
   e.floquet = r.floquet;
   e.response_iterations = r.iterations;
@@ -118,7 +138,7 @@ const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg
   return history_.back();
 }
 
-control::PerturbationResult NonlinearPlant::transfer_exact(const Eigen::VectorXd& theta_base_deg, double load_step_deg,
+TransferResult NonlinearPlant::transfer_exact(const Eigen::VectorXd& theta_base_deg, double load_step_deg,
                                                           ExactTransferInfo* info, const response::SensitivityOptions& so) {
   if (theta_base_deg.size() != 6) throw std::invalid_argument("transfer_exact: theta must have 6 entries (Eqn 6.92)");
   if (!(load_step_deg > 0.0)) throw std::invalid_argument("transfer_exact: load step must be > 0");
@@ -137,18 +157,26 @@ control::PerturbationResult NonlinearPlant::transfer_exact(const Eigen::VectorXd
   // columns are converted at the end: T_user = T_printed C with C = dtheta_printed/dtheta_user.
   const Eigen::VectorXd base = to_printed(theta_base_deg, opt_.convention);
   const response::Controls ctl = controls_at(base);
-  const auto r = solve(ctl, theta_base_deg);
-  control::PerturbationResult out;
-  out.Z_base = measure_harmonics(hubloads::compute_hub_loads(case_, *model_, ctl, r), opt_.objective);
+  response::ResponseResult r;
+  TransferResult out;
+  if (!solve(ctl, theta_base_deg, r, out.diagnostics)) {
+    out.converged = false;
+    return out;
+  }
+  out.Z_base = measure_harmonics(hubloads::compute_hub_loads(case_, *modal_.model, ctl, r), opt_.objective);
   inf.response_s = since(t0);
   inf.response_iterations = r.iterations;
   t0 = Clock::now();
-  const auto s = response::periodic_sensitivity(*model_, ctl, r, response::hhc_input_derivatives(trim_.hhc_frequency, kDeg),
+  const auto s = response::periodic_sensitivity(*modal_.model, ctl, r, response::hhc_input_derivatives(trim_.hhc_frequency, kDeg),
                                                 opt_.response, so);
   inf.sensitivity_s = since(t0);
   inf.sensitivity_iterations = s.iterations;
   inf.sensitivity_history = s.history;
-  if (!s.converged) throw NotConverged("HHC sensitivity did not converge: " + s.failure, s.history, theta_base_deg);
+  if (!s.converged) {
+    out.converged = false;
+    out.diagnostics = {"HHC sensitivity did not converge: " + s.failure, s.history, theta_base_deg};
+    return out;
+  }
   t0 = Clock::now();
   out.T.resize(out.Z_base.size(), 6);
   const double h = load_step_deg;
@@ -159,8 +187,8 @@ control::PerturbationResult NonlinearPlant::transfer_exact(const Eigen::VectorXd
     Eigen::VectorXd tp = base, tm = base;
     tp(k) += h;
     tm(k) -= h;
-    const Eigen::VectorXd Zp = measure_harmonics(hubloads::compute_hub_loads(case_, *model_, controls_at(tp), rp), opt_.objective);
-    const Eigen::VectorXd Zm = measure_harmonics(hubloads::compute_hub_loads(case_, *model_, controls_at(tm), rm), opt_.objective);
+    const Eigen::VectorXd Zp = measure_harmonics(hubloads::compute_hub_loads(case_, *modal_.model, controls_at(tp), rp), opt_.objective);
+    const Eigen::VectorXd Zm = measure_harmonics(hubloads::compute_hub_loads(case_, *modal_.model, controls_at(tm), rm), opt_.objective);
     out.T.col(k) = (Zp - Zm) / (2.0 * h);
   }
   out.T = out.T * to_printed(Eigen::VectorXd::Ones(6), opt_.convention).asDiagonal();
@@ -170,29 +198,43 @@ control::PerturbationResult NonlinearPlant::transfer_exact(const Eigen::VectorXd
 
 // ---------------------------------------------------------------------------------------------
 
-control::PerturbationResult transfer_matrix_exact(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
-                                                  double load_step_deg, ExactTransferInfo* info) {
+TransferResult transfer_matrix_exact(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
+                                     double load_step_deg, ExactTransferInfo* info) {
   return plant.transfer_exact(theta_base_deg, load_step_deg, info);
 }
 
-control::PerturbationResult transfer_matrix_increments(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
-                                                       double step_deg) {
-  return control::identify_by_perturbation(plant.as_callback(), theta_base_deg, step_deg);
+TransferResult transfer_matrix_increments(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
+                                          double step_deg) {
+  TransferResult out;
+  try {
+    const auto p = control::identify_by_perturbation(
+        [&plant](const Eigen::VectorXd& th) { return measure_or_unwind(plant, th); }, theta_base_deg, step_deg);
+    out.T = p.T;
+    out.Z_base = p.Z_base;
+  } catch (const Failed& f) {
+    out.converged = false;
+    out.diagnostics = f.f;
+  }
+  return out;
 }
 
-control::PerturbationResult transfer_matrix_central(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
-                                                    double h_deg) {
+TransferResult transfer_matrix_central(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg, double h_deg) {
   if (!(h_deg > 0.0)) throw std::invalid_argument("transfer_matrix_central: h must be > 0");
-  control::PerturbationResult r;
-  r.Z_base = plant.measure(theta_base_deg);
-  r.T.resize(r.Z_base.size(), theta_base_deg.size());
-  for (Eigen::Index k = 0; k < theta_base_deg.size(); ++k) {
-    Eigen::VectorXd tp = theta_base_deg, tm = theta_base_deg;
-    tp(k) += h_deg;
-    tm(k) -= h_deg;
-    const Eigen::VectorXd Zp = plant.measure(tp);
-    const Eigen::VectorXd Zm = plant.measure(tm);
-    r.T.col(k) = (Zp - Zm) / (2.0 * h_deg);
+  TransferResult r;
+  try {
+    r.Z_base = measure_or_unwind(plant, theta_base_deg);
+    r.T.resize(r.Z_base.size(), theta_base_deg.size());
+    for (Eigen::Index k = 0; k < theta_base_deg.size(); ++k) {
+      Eigen::VectorXd tp = theta_base_deg, tm = theta_base_deg;
+      tp(k) += h_deg;
+      tm(k) -= h_deg;
+      const Eigen::VectorXd Zp = measure_or_unwind(plant, tp);
+      const Eigen::VectorXd Zm = measure_or_unwind(plant, tm);
+      r.T.col(k) = (Zp - Zm) / (2.0 * h_deg);
+    }
+  } catch (const Failed& f) {
+    r.converged = false;
+    r.diagnostics = f.f;
   }
   return r;
 }
@@ -205,21 +247,33 @@ Eigen::VectorXd channel_input(int channel, double amp_deg, double phase_deg) {
   return th;
 }
 
-std::vector<PhasePoint> phase_sweep(NonlinearPlant& plant, int channel, double amp_deg,
-                                    const std::vector<double>& phases_deg) {
-  std::vector<PhasePoint> out;
-  for (double ph : phases_deg) out.push_back({ph, plant.evaluate(channel_input(channel, amp_deg, ph))});
+PhaseSweep phase_sweep(NonlinearPlant& plant, int channel, double amp_deg, const std::vector<double>& phases_deg) {
+  PhaseSweep out;
+  for (double ph : phases_deg) {
+    const PlantEvaluation& e = plant.evaluate(channel_input(channel, amp_deg, ph));
+    if (!e.converged) {
+      out.converged = false;
+      out.diagnostics = e.diagnostics;
+      break;
+    }
+    out.points.push_back({ph, e});
+  }
   return out;
 }
 
-std::vector<PlantEvaluation> amplitude_sweep(NonlinearPlant& plant, int component,
-                                             const std::vector<double>& amplitudes_deg) {
+AmplitudeSweep amplitude_sweep(NonlinearPlant& plant, int component, const std::vector<double>& amplitudes_deg) {
   if (component < 0 || component > 5) throw std::invalid_argument("amplitude_sweep: component must be 0..5");
-  std::vector<PlantEvaluation> out;
+  AmplitudeSweep out;
   for (double a : amplitudes_deg) {
     Eigen::VectorXd th = Eigen::VectorXd::Zero(6);
     th(component) = a;
-    out.push_back(plant.evaluate(th));
+    const PlantEvaluation& e = plant.evaluate(th);
+    if (!e.converged) {
+      out.converged = false;
+      out.diagnostics = e.diagnostics;
+      break;
+    }
+    out.points.push_back(e);
   }
   return out;
 }
@@ -303,7 +357,9 @@ struct RecordingPlant {
       return out->back().Z;
     }
     cached = nullptr;
-    out->push_back(plant->evaluate(theta));
+    const PlantEvaluation& e = plant->evaluate(theta);
+    if (!e.converged) throw Failed{e.diagnostics};
+    out->push_back(e);
     return out->back().Z;
   }
 };
@@ -325,12 +381,19 @@ ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions&
   plant.clear_history();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
   PlantEvaluation baseline;
+  const auto fail = [&res](const PlantFailure& f) {
+    res.converged = false;
+    res.diagnostics = f;
+    return std::move(res);
+  };
   if (T_initial) {
     res.T_initial = *T_initial;
     baseline = plant.evaluate(zero);
+    if (!baseline.converged) return fail(baseline.diagnostics);
     res.Z_baseline = baseline.Z;
   } else {
     const auto p = transfer_matrix_increments(plant, zero, 1.0 / 3.0);
+    if (!p.converged) return fail(p.diagnostics);
     res.T_initial = p.T;
     res.Z_baseline = p.Z_base;
     baseline = plant.history()[0];
@@ -345,20 +408,30 @@ ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions&
   control::HhcLoop loop(*res.setup.identifier, *res.setup.controller,
                         loop_options(o, static_cast<int>(res.T_initial.rows()), 6));
   RecordingPlant rp{&plant, &res.evaluations, &baseline};
-  res.records = loop.run(std::ref(rp), zero, o.iterations);
+  try {
+    res.records = loop.run(std::ref(rp), zero, o.iterations);
+  } catch (const Failed& f) {
+    return fail(f.f);
+  }
   return res;
 }
 
-std::vector<control::IterationRecord> continue_loop(NonlinearPlant& plant, ControlSetup& setup,
-                                                    const Eigen::VectorXd& theta_deg, int iterations,
-                                                    std::vector<PlantEvaluation>* evaluations) {
+ContinuedLoop continue_loop(NonlinearPlant& plant, ControlSetup& setup, const Eigen::VectorXd& theta_deg,
+                            int iterations, std::vector<PlantEvaluation>* evaluations) {
   std::vector<PlantEvaluation> local;
   std::vector<PlantEvaluation>* out = evaluations ? evaluations : &local;
   ClosedLoopOptions dummy;
   control::HhcLoop loop(*setup.identifier, *setup.controller,
                         loop_options(dummy, measurement_size(plant.options().objective), 6));
   RecordingPlant rp{&plant, out, nullptr};
-  return loop.run(std::ref(rp), theta_deg, iterations);
+  ContinuedLoop c;
+  try {
+    c.records = loop.run(std::ref(rp), theta_deg, iterations);
+  } catch (const Failed& f) {
+    c.converged = false;
+    c.diagnostics = f.f;
+  }
+  return c;
 }
 
 }  // namespace hhc::hhcloop

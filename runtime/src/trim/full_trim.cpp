@@ -4,10 +4,8 @@
 
 #include <cmath>
 #include <iostream>
-#include <memory>
 
 #include "hhc/hubloads/hubloads.hpp"
-#include "hhc/structure/modes.hpp"
 
 namespace hhc::trim {
 
@@ -15,16 +13,15 @@ namespace {
 
 // One trim evaluation: a converged response of the reduced model and its mean hub loads.
 struct Evaluator {
-  Evaluator(const Case& cc, const Blade& b, double m, const FullTrimOptions& oo) : c(cc), blade(b), mu(m), o(oo) {}
+  Evaluator(const response::ModelSource& r, double m, const FullTrimOptions& oo)
+      : rotor(r), c(r.rotor_case()), mu(m), o(oo) {}
+  const response::ModelSource& rotor;
   const Case& c;
-  const Blade& blade;
   double mu;
   const FullTrimOptions& o;
   int count = 0;
   double last_theta0 = 1e300;
-  std::unique_ptr<structure::ModeSet> modes;
-  std::unique_ptr<response::BladeModel> model;
-  std::vector<std::string> labels;
+  response::ModalModel modal;
   response::FourierSeries warm;
   bool have_warm = false;
   bool failed = false;
@@ -32,22 +29,18 @@ struct Evaluator {
 
   bool loads(const TrimVariables& x, hubloads::HubLoads& out) {
     ++count;
-    if (x.theta0 != last_theta0 || !model) {
+    if (x.theta0 != last_theta0 || !modal.model) {
       // Section 3.3.3.4 step 2: the coupled modes depend on theta_0.
-      modes = std::make_unique<structure::ModeSet>(structure::compute_modes(blade, o.elements, o.modes, x.theta0));
-      model = std::make_unique<response::BladeModel>(c, blade, *modes, o.model);
-      labels = response::mode_labels(*modes);
+      modal = rotor.model(x.theta0, o.model, o.elements, o.modes);
       last_theta0 = x.theta0;
     }
-    response::Controls ctl;
-    ctl.mu = mu, ctl.lambda = x.lambda, ctl.theta0 = x.theta0, ctl.theta1s = x.theta1s, ctl.theta1c = x.theta1c;
-    ctl.hhc_frequency = c.rotor.blades;
+    const response::Controls ctl = trimmed_controls(x, mu, c.rotor.blades);
     response::ResponseOptions ro;
     ro.harmonics = o.harmonics;
     ro.tolerance = o.inner_tolerance;
     ro.rtol_min = 1e-12;
     ro.floquet = false;
-    const auto r = response::solve_periodic(*model, ctl, ro, labels, have_warm ? &warm : nullptr);
+    const auto r = response::solve_periodic(*modal.model, ctl, ro, modal.labels, have_warm ? &warm : nullptr);
     if (!r.converged) {
       failed = true;
       failure = "inner response did not converge: " + r.failure;
@@ -57,7 +50,7 @@ struct Evaluator {
     have_warm = true;
     hubloads::HubLoadOptions ho;
     ho.azimuth_points = 16 * c.rotor.blades;
-    out = hubloads::compute_hub_loads(c, *model, ctl, r, ho);
+    out = hubloads::compute_hub_loads(c, *modal.model, ctl, r, ho);
     return true;
   }
 
@@ -116,11 +109,12 @@ TrimVariables initial_guess(const Case& c, double mu) {
 
 }  // namespace
 
-FullTrimResult full_trim(const Case& c, const Blade& blade, double mu, const FullTrimOptions& o,
+FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const FullTrimOptions& o,
                          const TrimVariables* start) {
+  const Case& c = rotor.rotor_case();
   FullTrimResult res;
   res.mu = mu;
-  Evaluator ev(c, blade, mu, o);
+  Evaluator ev(rotor, mu, o);
   const TrimVariables x0 = start ? *start : initial_guess(c, mu);
   Eigen::VectorXd x(5);
   x << x0.lambda, x0.theta0, x0.theta1s, x0.theta1c, x0.alpha;
@@ -150,10 +144,10 @@ FullTrimResult full_trim(const Case& c, const Blade& blade, double mu, const Ful
   return res;
 }
 
-FullTrimResult hover_trim(const Case& c, const Blade& blade, const FullTrimOptions& o) {
+FullTrimResult hover_trim(const response::ModelSource& rotor, const FullTrimOptions& o) {
   // At mu = 0 the five equations reduce to C_T = C_W with lambda = sqrt(C_T/2) (3.18), zero hub
   // moments and zero in-plane force: the same Powell solve, started from momentum theory.
-  return full_trim(c, blade, 0.0, o);
+  return full_trim(rotor, 0.0, o);
 }
 
 }  // namespace hhc::trim

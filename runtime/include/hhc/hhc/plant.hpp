@@ -27,9 +27,9 @@
 #include "hhc/control/control.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/model.hpp"
+#include "hhc/response/model_source.hpp"
 #include "hhc/response/periodic.hpp"
 #include "hhc/response/sensitivity.hpp"
-#include "hhc/structure/modes.hpp"
 
 namespace hhc::hhcloop {
 
@@ -38,17 +38,13 @@ int measurement_size(Objective o);  // 6 or 12
 // Names of the entries of Z ("s_vt_s4", ...).
 std::vector<std::string> measurement_names(Objective o);
 
-// Thrown by NonlinearPlant::measure when the periodic response does not converge.
-class NotConverged : public std::runtime_error {
- public:
-  NotConverged(const std::string& what, std::vector<double> residual_history, Eigen::VectorXd theta_deg)
-      : std::runtime_error(what), residual_history_(std::move(residual_history)), theta_deg_(std::move(theta_deg)) {}
-  const std::vector<double>& residual_history() const { return residual_history_; }
-  const Eigen::VectorXd& theta_deg() const { return theta_deg_; }
-
- private:
-  std::vector<double> residual_history_;
-  Eigen::VectorXd theta_deg_;
+// A periodic response (or sensitivity) of the plant that did not converge. Non-convergence is a
+// result, never an exception (docs/architecture.md, "Failure model"): every function below that runs
+// responses returns `converged` false with these diagnostics and stops at the first failure.
+struct PlantFailure {
+  std::string failure;                   // "periodic response did not converge: <the solver's reason>"
+  std::vector<double> residual_history;  // norms of Eqn 3.38 per iteration (sensitivity: its changes)
+  Eigen::VectorXd theta_deg;             // the command whose response did not converge
 };
 
 // Sign convention of the HHC input harmonics (docs/validation-hhc.md section 1, "Convention").
@@ -90,6 +86,16 @@ struct PlantEvaluation {
   int response_iterations = 0;
   double time_s = 0.0;        // wall time of the response + hub loads
   double mu = 0.0;
+  bool converged = true;      // false: no loads, see diagnostics
+  PlantFailure diagnostics;
+};
+
+// A transfer matrix T = dZ/dtheta (per degree) and Z at the base command.
+struct TransferResult {
+  bool converged = true;  // false: T and Z_base are not valid, see diagnostics
+  PlantFailure diagnostics;
+  Eigen::MatrixXd T;
+  Eigen::VectorXd Z_base;
 };
 
 // Z of a HubLoads for the objective (see the conventions above).
@@ -107,17 +113,14 @@ struct ExactTransferInfo {
 
 class NonlinearPlant {
  public:
-  // tuned_blade: structure::apply_frequency_targets(c). trimmed: mu, lambda, theta0, theta1s,
-  // theta1c (radians; its hhc part is ignored). Modes are computed at trimmed.theta0.
-  NonlinearPlant(const Case& c, const Blade& tuned_blade, const response::Controls& trimmed, PlantOptions options);
+  // rotor: the modes and models of the tuned rotor (hhc::analysis::RotorAnalysis; it must outlive
+  // the plant). trimmed: mu, lambda, theta0, theta1s, theta1c (radians; its hhc part is ignored).
+  // The model is the rotor's at trimmed.theta0 on the case's discretization.
+  NonlinearPlant(const response::ModelSource& rotor, const response::Controls& trimmed, PlantOptions options);
 
-  // Converged response for the command theta (degrees); appends to history(). Throws NotConverged.
+  // The response for the command theta (degrees): converged, it is appended to history(); not
+  // converged, the result has converged = false and the diagnostics (and is not in history()).
   const PlantEvaluation& evaluate(const Eigen::VectorXd& theta_deg);
-  // Z only (for control::Plant callbacks).
-  Eigen::VectorXd measure(const Eigen::VectorXd& theta_deg) { return evaluate(theta_deg).Z; }
-  control::Plant as_callback() {
-    return [this](const Eigen::VectorXd& th) { return measure(th); };
-  }
 
   // Exact T = dZ/dtheta (per degree) at theta_base from the sensitivity of the periodic solution
   // (response::periodic_sensitivity: one linear periodic solve for all six inputs; unsteady: iterated
@@ -125,8 +128,9 @@ class NonlinearPlant {
   // integration by a central difference with step load_step_deg (a finite difference of the smooth
   // load integration only, not of the nonlinear solve; the hub stations' H is recomputed from the
   // perturbed y and theta as compute_hub_loads always does). Runs one converged response at
-  // theta_base (counted in responses(), not added to history()). Throws NotConverged.
-  control::PerturbationResult transfer_exact(const Eigen::VectorXd& theta_base_deg, double load_step_deg = 1e-3,
+  // theta_base (counted in responses(), not added to history()); converged = false if the response
+  // or the sensitivity does not converge.
+  TransferResult transfer_exact(const Eigen::VectorXd& theta_base_deg, double load_step_deg = 1e-3,
                                              ExactTransferInfo* info = nullptr,
                                              const response::SensitivityOptions& so = {});
 
@@ -142,18 +146,18 @@ class NonlinearPlant {
 
  private:
   void build_models();
-  response::ResponseResult solve(const response::Controls& controls, const Eigen::VectorXd& theta_deg);
-  Case case_;
-  Blade blade_;
+  // A warm-started response; false (and `failure`) when it does not converge.
+  bool solve(const response::Controls& controls, const Eigen::VectorXd& theta_deg, response::ResponseResult& r,
+             PlantFailure& failure);
+  const response::ModelSource* rotor_;
+  const Case& case_;
   response::Controls trim_;
   PlantOptions opt_;
-  std::unique_ptr<structure::ModeSet> modes_;
-  std::unique_ptr<response::BladeModel> model_;
-  std::vector<std::string> labels_;
-  std::vector<double> weights_;
+  response::ModalModel modal_;
   bool have_previous_ = false;
   response::FourierSeries previous_;
   std::vector<PlantEvaluation> history_;
+  PlantEvaluation failed_;  // the last evaluation that did not converge
   int responses_ = 0;
 };
 
@@ -162,16 +166,16 @@ class NonlinearPlant {
 
 // Section 8.4, Eqn 8.2: T(:,k) = (Z(theta_base + step e_k) - Z(theta_base)) / step, step in degrees
 // (the report: 1/3 deg). Returns Z_base too.
-control::PerturbationResult transfer_matrix_increments(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
+TransferResult transfer_matrix_increments(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
                                                        double step_deg = 1.0 / 3.0);
 // Central differences of the converged nonlinear response, (Z(+h e_k) - Z(-h e_k)) / 2h: the
 // derivative dZ/dtheta at theta_base to O(h^2) (the "exact" transfer matrix up to the response
 // tolerance; see docs/hhc.md for the choice of h).
-control::PerturbationResult transfer_matrix_central(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
+TransferResult transfer_matrix_central(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
                                                     double h_deg = 0.02);
 
 // NonlinearPlant::transfer_exact (the exact derivative; see there).
-control::PerturbationResult transfer_matrix_exact(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
+TransferResult transfer_matrix_exact(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
                                                   double load_step_deg = 1e-3, ExactTransferInfo* info = nullptr);
 
 // theta of Eqn 6.92 for theta_HH = amp sin(w psi - phi) on one channel (0 collective, 1 cos psi
@@ -184,12 +188,20 @@ struct PhasePoint {
   double phase_deg = 0.0;
   PlantEvaluation eval;
 };
-std::vector<PhasePoint> phase_sweep(NonlinearPlant& plant, int channel, double amp_deg,
-                                    const std::vector<double>& phases_deg);
+struct PhaseSweep {
+  bool converged = true;  // false: `points` holds the converged ones before the failure
+  PlantFailure diagnostics;
+  std::vector<PhasePoint> points;
+};
+PhaseSweep phase_sweep(NonlinearPlant& plant, int channel, double amp_deg, const std::vector<double>& phases_deg);
 
 // Section 8.3: Z for the single component `component` (index in 6.92) set to each amplitude.
-std::vector<PlantEvaluation> amplitude_sweep(NonlinearPlant& plant, int component,
-                                             const std::vector<double>& amplitudes_deg);
+struct AmplitudeSweep {
+  bool converged = true;  // false: `points` holds the converged ones before the failure
+  PlantFailure diagnostics;
+  std::vector<PlantEvaluation> points;
+};
+AmplitudeSweep amplitude_sweep(NonlinearPlant& plant, int component, const std::vector<double>& amplitudes_deg);
 
 // ---------------------------------------------------------------------------------------------
 // Closed loop (chapters IX-XI).
@@ -227,6 +239,8 @@ struct ControlSetup {
 ControlSetup make_control(const ClosedLoopOptions& o, const Eigen::VectorXd& Z0, const Eigen::MatrixXd& T0);
 
 struct ClosedLoopResult {
+  bool converged = true;  // false: a response did not converge (diagnostics); the rest is partial
+  PlantFailure diagnostics;
   Eigen::MatrixXd T_initial;                      // m x 6, per degree
   Eigen::VectorXd Z_baseline;
   std::vector<control::IterationRecord> records;  // records[0] = baseline (theta = 0)
@@ -243,8 +257,12 @@ ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions&
 
 // Continue an existing loop after a step change in flight condition (section 9.4): the identifier
 // and controller keep their state; the first record is the new condition at the previous theta.
-std::vector<control::IterationRecord> continue_loop(NonlinearPlant& plant, ControlSetup& setup,
-                                                    const Eigen::VectorXd& theta_deg, int iterations,
-                                                    std::vector<PlantEvaluation>* evaluations);
+struct ContinuedLoop {
+  bool converged = true;  // false: a response did not converge (diagnostics)
+  PlantFailure diagnostics;
+  std::vector<control::IterationRecord> records;
+};
+ContinuedLoop continue_loop(NonlinearPlant& plant, ControlSetup& setup, const Eigen::VectorXd& theta_deg,
+                            int iterations, std::vector<PlantEvaluation>* evaluations);
 
 }  // namespace hhc::hhcloop

@@ -18,6 +18,7 @@
 
 #include "hhc/case.hpp"
 #include "hhc/response/model.hpp"
+#include "hhc/response/model_source.hpp"
 #include "hhc/response/periodic.hpp"
 
 namespace hhc::trim {
@@ -47,11 +48,17 @@ struct FullTrimResult {
   std::string failure;
 };
 
-FullTrimResult full_trim(const Case& c, const Blade& tuned_blade, double mu, const FullTrimOptions& o,
+// The controls of trimmed variables at advance ratio mu: lambda, theta_0, theta_1s, theta_1c, no HHC,
+// the HHC frequency N_b/rev. The one place trim variables become controls (src/trim/controls.cpp).
+response::Controls trimmed_controls(const TrimVariables& x, double mu, int blades);
+
+// rotor: the modes and models of the tuned rotor (hhc::analysis::RotorAnalysis); each evaluation
+// asks it for the reduced model at the current theta_0.
+FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const FullTrimOptions& o,
                          const TrimVariables* start = nullptr);
 
 // Hover trim (3.10-3.14): the collective for which the thrust equals the weight, with lambda from
 // momentum theory, lambda = sqrt(C_T / 2).
-FullTrimResult hover_trim(const Case& c, const Blade& tuned_blade, const FullTrimOptions& o);
+FullTrimResult hover_trim(const response::ModelSource& rotor, const FullTrimOptions& o);
 
 }  // namespace hhc::trim

@@ -1,0 +1,123 @@
+// One analysis pipeline (docs/architecture.md): the chain case -> tuned blade -> modes -> model ->
+// trim -> response -> hub loads -> HHC built once, in one object.
+//
+// RotorAnalysis is built from a case: it solves the case's frequency targets once
+// (structure::apply_frequency_targets) and keeps the tuned blade inside its case (rotor_case().blade),
+// the one source of every rotor and blade property: the models, the hub loads, the trims and the HHC
+// plant all read that case. Mode sets are cached by (collective, elements, count); models are built
+// on them for any response::ModelOptions. The methods return plain result types; non-convergence is
+// a result (`converged` false, with the solver's diagnostics), bad input an hhc::InputError.
+//
+// Nothing else in runtime/, tests/ or bench/ calls structure::compute_modes or constructs a
+// response::BladeModel (ctest `pipeline_guard`, tests/scripts/check_pipeline.py).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "hhc/case.hpp"
+#include "hhc/hhc/plant.hpp"
+#include "hhc/hubloads/hubloads.hpp"
+#include "hhc/response/hover.hpp"
+#include "hhc/response/model.hpp"
+#include "hhc/response/model_source.hpp"
+#include "hhc/response/periodic.hpp"
+#include "hhc/structure/modes.hpp"
+#include "hhc/trim/flap_trim.hpp"
+#include "hhc/trim/full_trim.hpp"
+
+namespace hhc::analysis {
+
+enum class TrimMethod { full, flap, hover };
+const char* to_string(TrimMethod m);  // "full" | "flap" | "hover"
+
+// Any of the three trims in one record (the variables of the full trim; the flap trim's state is
+// converted, its residual scaled by C_W like the full trim's).
+struct TrimSolution {
+  TrimMethod method = TrimMethod::full;
+  double mu = 0.0;
+  bool converged = false;
+  trim::TrimVariables x;              // radians; when not converged: the last iterate
+  double residual_norm = 0.0;         // of the residuals scaled by C_W
+  int evaluations = 0;                // responses (full, hover) or Newton iterations (flap)
+  std::vector<double> residual_history;
+  std::string failure;                // why it did not converge
+  double CT = 0.0, CH = 0.0, CP = 0.0;  // at the trimmed state (CP: full and hover only)
+};
+
+// A periodic response and the model it was solved on (for hub loads and shapes).
+struct ResponseSolution {
+  response::Controls controls;
+  response::ModalModel modal;
+  response::ResponseResult result;  // result.converged false: result.failure, result.history
+};
+
+struct HoverSolution {
+  response::Controls controls;
+  response::ModalModel modal;
+  response::HoverResult result;  // result.converged false: result.failure, result.residual_history
+};
+
+// Stations of the hub-load integration: those of the equations of motion (default, in exact
+// equilibrium with them) or the report's 16-point span rule of Eqn 5.45 (docs/hubloads.md).
+enum class HubQuadrature { eom, report16 };
+
+class RotorAnalysis final : public response::ModelSource {
+ public:
+  // Tunes the case's blade to its frequency targets. Throws InputError (bad input) if a target
+  // cannot be reached.
+  explicit RotorAnalysis(Case c);
+
+  // The case with the tuned blade (rotor_case().blade): the one source of every property.
+  const Case& rotor_case() const override { return case_; }
+  const Blade& blade() const { return case_.blade; }
+  // What the tuning solved (structure::apply_frequency_targets), for the log and modes.json.
+  const std::vector<std::string>& tuning_notes() const { return notes_; }
+
+  // Coupled modes at `collective` (cached), on the case's discretization or another one (the full
+  // trim's reduced model: 2 elements, 4 modes, section 3.3.3.3).
+  std::shared_ptr<const structure::ModeSet> modes(double collective) const;
+  std::shared_ptr<const structure::ModeSet> modes(double collective, int elements, int count) const;
+
+  // A blade model on the cached modes (ModelSource).
+  using response::ModelSource::model;
+  response::ModalModel model(double collective, const response::ModelOptions& options, int elements,
+                             int count) const override;
+
+  // Trims (sections 3.3.2, 3.3.3, 3.10-3.14). flap: the first flap mode at the case's collective.
+  // full / hover: FullTrimOptions (its `model` is the trim model's aerodynamics).
+  TrimSolution trim(TrimMethod method, double mu, const trim::FullTrimOptions& options = {}) const;
+  trim::FullTrimResult full_trim(double mu, const trim::FullTrimOptions& options,
+                                 const trim::TrimVariables* start = nullptr) const;
+  trim::FlapTrimResult flap_trim(double mu, const trim::FlapTrimOptions& options = {}) const;
+  // The controls of a trim (hover: the cyclic is zero by symmetry and set exactly).
+  response::Controls controls(const TrimSolution& t) const;
+
+  // Hover equilibrium and eigenvalues (section 3.2) at the given controls.
+  HoverSolution hover(const response::Controls& controls, const response::ModelOptions& model,
+                      const response::HoverOptions& options = {}) const;
+  // Forward-flight periodic response with Floquet exponents (section 3.4; options.floquet).
+  ResponseSolution response(const response::Controls& controls, const response::ModelOptions& model,
+                            const response::ResponseOptions& options,
+                            const response::FourierSeries* initial = nullptr) const;
+  // Hub and root loads of a converged response (Chapter V).
+  hubloads::HubLoads hub_loads(const ResponseSolution& s, HubQuadrature q = HubQuadrature::eom,
+                               const hubloads::HubLoadOptions& options = {}) const;
+
+  // The HHC plant theta -> Z at trimmed controls (chapters VIII-XI); it keeps a reference to this
+  // analysis, which must outlive it.
+  std::unique_ptr<hhcloop::NonlinearPlant> plant(const response::Controls& trimmed,
+                                                 const hhcloop::PlantOptions& options) const;
+
+ private:
+  Case case_;
+  std::vector<std::string> notes_;
+  using Key = std::tuple<double, int, int>;  // collective, elements, count
+  mutable std::map<Key, std::shared_ptr<const structure::ModeSet>> modes_;
+  mutable std::vector<Key> order_;  // insertion order, for the bound on the cache
+};
+
+}  // namespace hhc::analysis

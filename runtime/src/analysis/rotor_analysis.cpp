@@ -1,0 +1,129 @@
+// One analysis pipeline: hhc/analysis/rotor_analysis.hpp.
+#include "hhc/analysis/rotor_analysis.hpp"
+
+#include <utility>
+
+namespace hhc::analysis {
+
+namespace {
+// Mode sets kept at most (the full trim asks for one per theta_0 it tries, ~60 per trim; a returned
+// shared_ptr stays valid after eviction).
+constexpr std::size_t kModeCacheSize = 128;
+}  // namespace
+
+const char* to_string(TrimMethod m) {
+  switch (m) {
+    case TrimMethod::full: return "full";
+    case TrimMethod::flap: return "flap";
+    case TrimMethod::hover: return "hover";
+  }
+  return "?";
+}
+
+RotorAnalysis::RotorAnalysis(Case c) : case_(std::move(c)) {
+  case_.blade = structure::apply_frequency_targets(case_, &notes_);
+}
+
+std::shared_ptr<const structure::ModeSet> RotorAnalysis::modes(double collective) const {
+  return modes(collective, case_.discretization.elements, case_.discretization.modes);
+}
+
+std::shared_ptr<const structure::ModeSet> RotorAnalysis::modes(double collective, int elements, int count) const {
+  const Key key{collective, elements, count};
+  const auto it = modes_.find(key);
+  if (it != modes_.end()) return it->second;
+  if (order_.size() >= kModeCacheSize) {
+    modes_.erase(order_.front());
+    order_.erase(order_.begin());
+  }
+  auto ms = std::make_shared<const structure::ModeSet>(structure::compute_modes(case_.blade, elements, count, collective));
+  modes_.emplace(key, ms);
+  order_.push_back(key);
+  return ms;
+}
+
+response::ModalModel RotorAnalysis::model(double collective, const response::ModelOptions& options, int elements,
+                                          int count) const {
+  response::ModalModel m;
+  m.modes = modes(collective, elements, count);
+  m.model = std::make_shared<const response::BladeModel>(case_, case_.blade, *m.modes, options);
+  m.labels = response::mode_labels(*m.modes);
+  m.weights = response::mode_weights(*m.modes);
+  return m;
+}
+
+trim::FullTrimResult RotorAnalysis::full_trim(double mu, const trim::FullTrimOptions& options,
+                                              const trim::TrimVariables* start) const {
+  return trim::full_trim(*this, mu, options, start);
+}
+
+trim::FlapTrimResult RotorAnalysis::flap_trim(double mu, const trim::FlapTrimOptions& options) const {
+  return trim::flap_trim(case_, case_.blade, *modes(case_.collective), mu, options);
+}
+
+TrimSolution RotorAnalysis::trim(TrimMethod method, double mu, const trim::FullTrimOptions& options) const {
+  TrimSolution t;
+  t.method = method;
+  t.mu = method == TrimMethod::hover ? 0.0 : mu;
+  if (method == TrimMethod::flap) {
+    const auto r = flap_trim(mu);
+    t.converged = r.converged;
+    t.x = {r.state.lambda, r.state.theta0, r.state.theta1s, r.state.theta1c, r.state.alpha};
+    t.residual_norm = r.residual_norm / case_.rotor.weight_coefficient;
+    t.evaluations = r.iterations;
+    t.residual_history = r.residual_history;
+    t.failure = r.failure;
+    t.CT = r.CT, t.CH = r.CH;
+    return t;
+  }
+  const auto r = method == TrimMethod::hover ? trim::hover_trim(*this, options) : full_trim(mu, options);
+  t.converged = r.converged;
+  t.x = r.x;
+  t.residual_norm = r.residual_norm;
+  t.evaluations = r.response_evaluations;
+  t.residual_history = r.residual_history;
+  t.failure = r.failure;
+  t.CT = r.CT, t.CH = r.CH, t.CP = r.CP;
+  return t;
+}
+
+response::Controls RotorAnalysis::controls(const TrimSolution& t) const {
+  response::Controls c = trim::trimmed_controls(t.x, t.mu, case_.rotor.blades);
+  if (t.method == TrimMethod::hover) c.theta1s = c.theta1c = 0.0;  // zero by symmetry, to round-off
+  return c;
+}
+
+HoverSolution RotorAnalysis::hover(const response::Controls& controls, const response::ModelOptions& model,
+                                   const response::HoverOptions& options) const {
+  HoverSolution s;
+  s.controls = controls;
+  s.modal = this->model(controls.theta0, model);
+  s.result = response::solve_hover(*s.modal.model, controls, options, s.modal.labels, s.modal.weights);
+  return s;
+}
+
+ResponseSolution RotorAnalysis::response(const response::Controls& controls, const response::ModelOptions& model,
+                                         const response::ResponseOptions& options,
+                                         const response::FourierSeries* initial) const {
+  ResponseSolution s;
+  s.controls = controls;
+  s.modal = this->model(controls.theta0, model);
+  s.result = response::solve_periodic(*s.modal.model, controls, options, s.modal.labels, initial, s.modal.weights);
+  return s;
+}
+
+hubloads::HubLoads RotorAnalysis::hub_loads(const ResponseSolution& s, HubQuadrature q,
+                                            const hubloads::HubLoadOptions& options) const {
+  if (q == HubQuadrature::eom) return hubloads::compute_hub_loads(case_, *s.modal.model, s.controls, s.result, options);
+  response::ModelOptions mh = s.modal.model->options();
+  mh.span_gauss_points = 16;  // Eqn 5.45 as printed
+  const auto hub = model(s.controls.theta0, mh, s.modal.modes->elements(), s.modal.modes->size());
+  return hubloads::compute_hub_loads(case_, *hub.model, s.controls, s.result, options);
+}
+
+std::unique_ptr<hhcloop::NonlinearPlant> RotorAnalysis::plant(const response::Controls& trimmed,
+                                                              const hhcloop::PlantOptions& options) const {
+  return std::make_unique<hhcloop::NonlinearPlant>(*this, trimmed, options);
+}
+
+}  // namespace hhc::analysis

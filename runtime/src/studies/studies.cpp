@@ -1,0 +1,253 @@
+// The studies of `hhcsim run`: hhc/studies/studies.hpp.
+#include "hhc/studies/studies.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace hhc::studies {
+
+std::string StudyPlan::hhc_aero() const {
+  const auto a = aeros();
+  return std::find(a.begin(), a.end(), "unsteady") != a.end() ? "unsteady" : a.front();
+}
+
+int StudyPlan::steps() const {
+  const int n_mu = static_cast<int>(mus().size()), n_aero = static_cast<int>(aeros().size());
+  // modes, trims (full per aero + flap per mu), responses, HHC, open loop per aero.
+  return 1 + n_mu * (n_aero + 1) + n_mu * n_aero + 1 + n_aero;
+}
+
+response::ModelOptions model_options(const std::string& aero) {
+  response::ModelOptions mo;
+  mo.aero = aero == "quasisteady" ? response::AeroModel::quasisteady : response::AeroModel::unsteady;
+  return mo;
+}
+
+double max_real(const ResponseRow& r, int mode) {
+  double m = -std::numeric_limits<double>::infinity();
+  for (const auto& e : r.floquet)
+    if (mode == 0 || e.mode == mode) m = std::max(m, e.real);
+  return m;
+}
+
+bool RunResult::trims_converged() const {
+  return std::all_of(trims.begin(), trims.end(), [](const TrimRow& t) { return t.converged; });
+}
+bool RunResult::responses_converged() const {
+  return std::all_of(responses.begin(), responses.end(), [](const ResponseRow& r) { return r.converged; });
+}
+bool RunResult::open_loop_converged() const {
+  return std::all_of(open_loop.begin(), open_loop.end(), [](const OpenLoopStudy& s) { return s.converged; });
+}
+bool RunResult::converged() const {
+  return trims_converged() && responses_converged() && hhc.converged && open_loop_converged();
+}
+
+TrimRow trim_row(const analysis::RotorAnalysis& rotor, analysis::TrimMethod method, double mu, const std::string& aero) {
+  trim::FullTrimOptions fo;
+  fo.model = model_options(aero);
+  const auto r = rotor.trim(method, mu, fo);
+  TrimRow t;
+  t.mu = mu, t.method = analysis::to_string(method), t.aero = aero, t.converged = r.converged, t.x = r.x;
+  t.residual_norm = r.residual_norm, t.evaluations = r.evaluations, t.failure = r.failure;
+  return t;
+}
+
+namespace {
+
+response::Controls controls_of(const analysis::RotorAnalysis& rotor, const TrimRow& t) {
+  return trim::trimmed_controls(t.x, t.mu, rotor.rotor_case().rotor.blades);
+}
+
+// The options of the HHC plant on the shears (Eqn 6.93).
+hhcloop::PlantOptions shear_plant_options(const Case& c, const std::string& aero) {
+  hhcloop::PlantOptions po;
+  po.model = model_options(aero);
+  po.response.harmonics = c.discretization.harmonics;
+  po.objective = hhcloop::Objective::shears;
+  return po;
+}
+
+HhcFailure trim_failure(const TrimRow& t) { return {"trim", t.failure, {}, {}}; }
+HhcFailure response_failure(const hhcloop::PlantFailure& f) { return {"response", f.failure, f.residual_history, f.theta_deg}; }
+
+}  // namespace
+
+ResponseRow response_row(const analysis::RotorAnalysis& rotor, const TrimRow& t) {
+  const Case& c = rotor.rotor_case();
+  ResponseRow row;
+  row.mu = t.mu, row.aero = t.aero, row.modes = c.discretization.modes;
+  if (!t.converged) {
+    row.stage = "trim", row.failure = t.failure.empty() ? "trim did not converge" : t.failure;
+    return row;
+  }
+  response::ResponseOptions ro;
+  ro.harmonics = c.discretization.harmonics;
+  const auto rs = rotor.response(controls_of(rotor, t), model_options(t.aero), ro);
+  const auto& r = rs.result;
+  if (!r.converged) {
+    row.stage = "response", row.failure = r.failure.empty() ? "response did not converge" : r.failure;
+    return row;
+  }
+  const auto hl = rotor.hub_loads(rs);
+  row.converged = true;
+  row.iterations = r.iterations;
+  row.floquet = r.floquet;
+  for (std::size_t i = 0; i < 6; ++i) row.pp[i] = hl.hub[i].peak_to_peak;
+  row.CT = hl.CT, row.CP = hl.CP;
+  return row;
+}
+
+HhcStudy hhc_study(const analysis::RotorAnalysis& rotor, const TrimRow& t, const Progress& progress) {
+  const Case& c = rotor.rotor_case();
+  HhcStudy h;
+  h.mu = t.mu, h.aero = t.aero, h.trim = t;
+  progress.start(fmt::format("HHC transfer matrix + closed loop at mu {:.1f} ({})", t.mu, t.aero));
+  if (!t.converged) {
+    h.diagnostics = trim_failure(t);
+    progress.done(false);
+    return h;
+  }
+  const auto plant = rotor.plant(controls_of(rotor, t), shear_plant_options(c, t.aero));
+  h.loop.controller = hhcloop::ControllerKind::cautious;
+  h.loop.mode = control::Model::kGlobal;
+  h.loop.iterations = 5;
+  h.loop.noise_in_report_units = true;  // the report's variances in our units (docs/validation-hhc.md 3)
+  const auto inc = hhcloop::transfer_matrix_increments(*plant, Eigen::VectorXd::Zero(6), h.step_deg);
+  if (inc.converged) {
+    h.transfer.T = inc.T;
+    h.transfer.Z_base = inc.Z_base;
+    h.closed = hhcloop::run_closed_loop(*plant, h.loop, &h.transfer.T);
+  }
+  if (!inc.converged || !h.closed.converged) {
+    h.diagnostics = response_failure(inc.converged ? h.closed.diagnostics : inc.diagnostics);
+  } else {
+    h.converged = true;
+    h.measurement_names = hhcloop::measurement_names(plant->options().objective);
+    const auto& b0 = h.closed.evaluations.front().loads;
+    const auto& bl = h.closed.evaluations.back().loads;
+    for (std::size_t k = 0; k < 6; ++k) {
+      const double base = b0.hub[k].peak_to_peak;
+      h.percent.push_back(base > 0 ? 100.0 * bl.hub[k].peak_to_peak / base : 0.0);
+    }
+    h.power_change = 100.0 * (bl.CP - b0.CP) / b0.CP;
+    h.thrust_change = 100.0 * (bl.CT - b0.CT) / b0.CT;
+    h.responses = plant->responses();
+  }
+  progress.done(h.converged);
+  return h;
+}
+
+OpenLoopStudy open_loop_study(const analysis::RotorAnalysis& rotor, const TrimRow& t, const Eigen::MatrixXd* T_known,
+                              const Progress& progress) {
+  const Case& c = rotor.rotor_case();
+  OpenLoopStudy r;
+  r.mu = t.mu, r.aero = t.aero;
+  progress.start(fmt::format("HHC open loop + fixed gain at mu {:g} ({})", t.mu, t.aero));
+  if (!t.converged) {
+    r.diagnostics = trim_failure(t);
+    progress.done(false);
+    return r;
+  }
+  const auto plant = rotor.plant(controls_of(rotor, t), shear_plant_options(c, t.aero));
+  // Stops at the first response that does not converge (its diagnostics; no partial values).
+  const auto failed = [&](const hhcloop::PlantFailure& f) {
+    r.converged = false;
+    r.diagnostics = response_failure(f);
+    r.phases.clear(), r.linearity.clear();
+    r.fixed_gain = {};
+    progress.done(false);
+    return std::move(r);
+  };
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  r.baseline = plant->evaluate(zero);
+  if (!r.baseline.converged) return failed(r.baseline.diagnostics);
+  const std::vector<double> phases = {0.0, 90.0, 180.0, 270.0, 360.0};
+  for (int ch = 0; ch < 3; ++ch) {
+    auto sweep = hhcloop::phase_sweep(*plant, ch, 1.0 / 3.0, phases);
+    if (!sweep.converged) return failed(sweep.diagnostics);
+    for (auto& p : sweep.points) r.phases.push_back({ch, std::move(p)});
+  }
+  std::vector<double> amps;
+  for (int k = -1; k <= 9; k += 2) amps.push_back(k / 3.0);
+  auto lin = hhcloop::amplitude_sweep(*plant, 3, amps);
+  if (!lin.converged) return failed(lin.diagnostics);
+  r.linearity = std::move(lin.points);
+  hhcloop::ClosedLoopOptions lo;
+  lo.controller = hhcloop::ControllerKind::fixed_gain;
+  lo.iterations = 5;
+  r.fixed_gain = hhcloop::run_closed_loop(*plant, lo, T_known);
+  if (!r.fixed_gain.converged) {
+    const auto f = r.fixed_gain.diagnostics;
+    return failed(f);
+  }
+  r.responses = plant->responses();
+  r.converged = true;
+  progress.done(r.converged);
+  return r;
+}
+
+RunResult run_studies(const analysis::RotorAnalysis& rotor, const StudyPlan& plan, const Progress& progress) {
+  const Case& c = rotor.rotor_case();
+  RunResult res;
+  res.plan = plan;
+  const std::vector<double> mus = plan.mus();
+  const std::vector<std::string> aeros = plan.aeros();
+  const double hhc_mu = plan.hhc_mu;
+  const std::string hhc_aero = plan.hhc_aero();
+
+  // 1. Modes.
+  progress.start("modes");
+  res.modes = rotor.modes(c.collective);
+  progress.done(true);
+
+  // 2. Trim: full trim per aerodynamic model, flap trim.
+  for (double mu : mus) {
+    for (const auto& aero : aeros) {
+      progress.start(fmt::format("full trim mu {:.1f} ({})", mu, aero));
+      res.trims.push_back(trim_row(rotor, analysis::TrimMethod::full, mu, aero));
+      progress.done(res.trims.back().converged);
+    }
+    progress.start(fmt::format("flap trim mu {:.1f}", mu));
+    res.trims.push_back(trim_row(rotor, analysis::TrimMethod::flap, mu, "quasisteady"));
+    progress.done(res.trims.back().converged);
+  }
+
+  // 3. Trimmed response (each trimmed with its own aerodynamic model).
+  const auto full_trim_of = [&](double mu, const std::string& aero) -> const TrimRow& {
+    for (const auto& t : res.trims)
+      if (t.method == "full" && t.mu == mu && t.aero == aero) return t;
+    throw std::logic_error("no full trim for mu " + std::to_string(mu));
+  };
+  for (double mu : mus)
+    for (const auto& aero : aeros) {
+      progress.start(fmt::format("trimmed response mu {:.1f} ({})", mu, aero));
+      res.responses.push_back(response_row(rotor, full_trim_of(mu, aero)));
+      progress.done(res.responses.back().converged);
+    }
+
+  // 4. HHC at the HHC advance ratio (its trim: the full trim of study 2 with the HHC's model).
+  const bool mu_done = std::find(mus.begin(), mus.end(), hhc_mu) != mus.end();
+  const bool hhc_trim_done = std::find(aeros.begin(), aeros.end(), hhc_aero) != aeros.end() && mu_done;
+  const TrimRow hhc_trim = hhc_trim_done ? full_trim_of(hhc_mu, hhc_aero)
+                                         : trim_row(rotor, analysis::TrimMethod::full, hhc_mu, hhc_aero);
+  res.hhc = hhc_study(rotor, hhc_trim, progress);
+
+  // 4b. Open loop and fixed gain for each aerodynamic model at the HHC advance ratio: the HHC study's
+  // trim and transfer matrix for its aerodynamic model; the others trimmed here unless study 2 did.
+  for (const auto& aero : aeros) {
+    const bool same = aero == hhc_aero;
+    const TrimRow tr = same      ? hhc_trim
+                       : mu_done ? full_trim_of(hhc_mu, aero)
+                                 : trim_row(rotor, analysis::TrimMethod::full, hhc_mu, aero);
+    res.open_loop.push_back(
+        open_loop_study(rotor, tr, same && res.hhc.converged ? &res.hhc.transfer.T : nullptr, progress));
+  }
+  return res;
+}
+
+}  // namespace hhc::studies
