@@ -30,6 +30,8 @@ ALLOWED = {
     # Unit tests of the finite-element beam: hand-built blades without a case (no tuning, meshes of
     # 5-40 elements, collectives up to 90 deg), below the analysis layer by design.
     "tests/test_structure_beam.cpp",
+    # The analysis's own unit test: its cached modes against a direct compute_modes call.
+    "tests/test_analysis.cpp",
 }
 
 ROOTS = ("runtime", "tests", "bench", "verify")
