@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "generated/kernels.hpp"
+#include "hhc/constants.hpp"
 #include "hhc_derive/model.hpp"
 
 namespace hk = hhc::kernels;
@@ -33,9 +34,9 @@ double state_value(const std::string& n) {
       {"v_dd", -0.02}, {"w_dd", 0.05}, {"phi_dd", 0.1}, {"v_x_dd", 0.02}, {"w_x_dd", 0.04},
       {"u", -0.002}, {"u_d", 0.001}, {"u_dd", 0.0005},
       {"theta_G", 0.15}, {"theta_G_d", 0.2}, {"theta_G_dd", 0.8},
-      {"H", 0.04}, {"H_TS", 0.03}, {"Q_TS", 0.08}, {"psi", M_PI / 3}, {"x0", 0.75}, {"e1", 0.0},
+      {"H", 0.04}, {"H_TS", 0.03}, {"Q_TS", 0.08}, {"psi", hhc::kPi / 3}, {"x0", 0.75}, {"e1", 0.0},
       {"beta_p", 0.0}, {"mu", 0.3}, {"lambda", 0.04}, {"Rbar", 1.0}, {"bR", 0.0275}, {"x_A", 0.0},
-      {"CD0_a", 0.01 / (2 * M_PI)}, {"k_nc", 1.0}, {"s_rf", 1.0}, {"m", 1.0}, {"x_I", 0.0},
+      {"CD0_a", 0.01 / (2 * hhc::kPi)}, {"k_nc", 1.0}, {"s_rf", 1.0}, {"m", 1.0}, {"x_I", 0.0},
       {"I_m2", 5e-4}, {"I_m3", 5e-5}, {"EI_lag", 0.03}, {"EI_flap", 0.01}, {"GJ", 0.005},
       {"v_xx", 0.1}, {"w_xx", 0.1}, {"phi_x", 0.05}};
   auto it = v.find(n);

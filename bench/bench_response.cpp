@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "hhc/case.hpp"
+#include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/periodic.hpp"
 #include "hhc/structure/modes.hpp"
@@ -14,7 +15,6 @@
 namespace {
 
 using namespace hhc;
-constexpr double kDeg = M_PI / 180.0;
 
 struct Fixture {
   Case c = load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml");

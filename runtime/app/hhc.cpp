@@ -13,6 +13,7 @@
 
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
+#include "hhc/constants.hpp"
 #include "hhc/hhc/plant.hpp"
 #include "hhc/trim/full_trim.hpp"
 
@@ -20,7 +21,6 @@ namespace hhc::cli {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct HhcOptions {
   std::string case_file;

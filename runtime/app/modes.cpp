@@ -9,6 +9,7 @@
 
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
+#include "hhc/constants.hpp"
 #include "hhc/structure/modes.hpp"
 
 namespace hhc::cli {
@@ -39,7 +40,7 @@ int run_modes(const ModesOptions& o) {
                                                               (c.discretization.modes + 5) / 6, c.discretization.modes));
     }
   }
-  if (o.collective_deg < 1e299) c.collective = o.collective_deg * 3.14159265358979323846 / 180.0;
+  if (o.collective_deg < 1e299) c.collective = o.collective_deg * kPi / 180.0;
   for (const auto& n : c.notes) std::cerr << "hhcsim modes: " << n << "\n";
   std::vector<std::string> notes;
   const Blade blade = structure::apply_frequency_targets(c, &notes);
@@ -69,7 +70,7 @@ int run_modes(const ModesOptions& o) {
     j["case"] = o.case_file;
     j["title"] = c.title;
     j["elements"] = E;
-    j["collective_deg"] = c.collective * 180.0 / 3.14159265358979323846;
+    j["collective_deg"] = c.collective * 180.0 / kPi;
     j["modes"] = nlohmann::json::array();
     for (const auto& m : modes.modes()) {
       j["modes"].push_back({{"index", m.index},
@@ -91,7 +92,7 @@ int run_modes(const ModesOptions& o) {
                                  {"km3", distribution_json(p.km3)},
                                  {"lag_hinge", {{"spring", blade.root.lag_hinge.spring}, {"damper", blade.root.lag_hinge.damper}}},
                                  {"flap_hinge", {{"spring", blade.root.flap_hinge.spring}, {"damper", blade.root.flap_hinge.damper}}},
-                                 {"twist_deg", blade.twist * 180.0 / 3.14159265358979323846}};
+                                 {"twist_deg", blade.twist * 180.0 / kPi}};
     if (blade.root.pitch_spring) blade_json["pitch_spring"] = *blade.root.pitch_spring;
     j["blade_nondimensional"] = blade_json;
     if (c.scales.dimensional) {
@@ -114,7 +115,7 @@ int run_modes(const ModesOptions& o) {
     for (const auto& n : notes) j["notes"].push_back(n);
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("{}: {} elements, collective {:.3f} deg\n", o.case_file, E, c.collective * 180.0 / 3.14159265358979323846);
+    std::cout << fmt::format("{}: {} elements, collective {:.3f} deg\n", o.case_file, E, c.collective * 180.0 / kPi);
     std::cout << fmt::format("uncoupled fundamentals /rev: lag {:.4f}  flap {:.4f}  torsion {:.4f}\n", unc.lag, unc.flap, unc.torsion);
     for (const auto& m : modes.modes()) {
       std::cout << fmt::format("mode {}: {:.4f} /rev  {:<7}  (lag {:.3f} flap {:.3f} torsion {:.3f})\n", m.index,

@@ -14,6 +14,7 @@
 
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
+#include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/hover.hpp"
 #include "hhc/response/model.hpp"
@@ -26,7 +27,6 @@ namespace hhc::cli {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kUnset = 1e300;
 
 struct SimOptions {
@@ -220,7 +220,7 @@ void warn_if_unstable(const char* what, double max_real) {
   if (max_real > 0.0)
     std::cerr << fmt::format("hhcsim: the {} is converged but UNSTABLE: largest real part {:+.5f}/rev "
                              "(growth per rev exp(2 pi x) = {:.4f} > 1)\n",
-                             what, max_real, std::exp(2.0 * M_PI * max_real));
+                             what, max_real, std::exp(2.0 * kPi * max_real));
 }
 
 nlohmann::ordered_json harmonics_json(const hubloads::Harmonics& h) {
@@ -355,7 +355,7 @@ int run_response(const SimOptions& o) {
   const int NS = 72;
   Eigen::MatrixXd tipS(3, NS);
   for (int s = 0; s < NS; ++s) {
-    const auto t = tip(2 * M_PI * s / NS);
+    const auto t = tip(2 * kPi * s / NS);
     tipS.col(s) << t[0], t[1], t[2];
   }
   const auto tipF = response::fourier_fit(tipS, ro.harmonics);

@@ -33,6 +33,7 @@
 
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
+#include "hhc/constants.hpp"
 #include "hhc/hhc/plant.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/model.hpp"
@@ -49,7 +50,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct RunOptions {
   std::string case_file, out;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "hhc/constants.hpp"
 #include "reader.hpp"
 #include "units.hpp"
 
@@ -37,7 +38,6 @@ void Distribution::scale(double s) {
 namespace {
 
 using detail::TableReader;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 void require(const TableReader& r, const std::string& key, bool ok, const std::string& expectation) {
   if (!ok) r.fail(key, expectation);

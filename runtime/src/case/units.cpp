@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "hhc/constants.hpp"
+
 namespace hhc::detail {
 
 namespace {
@@ -17,11 +19,10 @@ double mean(const Distribution& d) {
 }  // namespace
 
 void nondimensionalize(Case& c, const DimensionalInput& d) {
-  const double pi = 3.14159265358979323846;
   const double R = d.radius_in;
   const double e1 = d.root_offset_in;
   const double l = R - e1;  // elastic length: the blade runs from the root offset to the tip
-  const double omega = d.rpm * 2.0 * pi / 60.0;
+  const double omega = d.rpm * 2.0 * kPi / 60.0;
   BladeProperties& p = c.blade.properties;
   // mass: lb/in -> lbf s^2/in^2 (slinch per inch)
   p.mass.scale(1.0 / kGravityInPerS2);
@@ -46,7 +47,7 @@ void nondimensionalize(Case& c, const DimensionalInput& d) {
   root.pitch_damper /= damper;
   c.blade.root_offset = e1 / l;
   c.blade.chord_over_R = d.chord_in / R;
-  const double disk = pi * R * R;
+  const double disk = kPi * R * R;
   const double tip_speed = omega * R;
   c.rotor.weight_coefficient = d.gross_weight_lbf / (d.air_density_lbf_s2_per_in4 * disk * tip_speed * tip_speed);
   c.rotor.fuselage_drag_area = d.flat_plate_area_in2 / disk;

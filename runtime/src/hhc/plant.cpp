@@ -5,12 +5,9 @@
 #include <functional>
 #include <cmath>
 
-namespace hhc::hhcloop {
+#include "hhc/constants.hpp"
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
-}  // namespace
+namespace hhc::hhcloop {
 
 int measurement_size(Objective o) { return o == Objective::shears ? 6 : 12; }
 

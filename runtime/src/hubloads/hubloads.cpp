@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hhc/constants.hpp"
 #include "hhc/response/unsteady.hpp"
 
 namespace hhc::hubloads {
@@ -23,7 +24,7 @@ Harmonics analyze(const std::vector<double>& f, int nh, int nb) {
   h.sin.assign(static_cast<std::size_t>(nh), 0.0);
   // Trapezoidal rule over the period (5.56), exact for the band-limited samples.
   for (int j = 0; j < N; ++j) {
-    const double psi = 2 * M_PI * j / N;
+    const double psi = 2 * kPi * j / N;
     h.mean += f[static_cast<std::size_t>(j)] / N;
     for (int n = 1; n <= nh; ++n) {
       h.cos[static_cast<std::size_t>(n - 1)] += 2.0 * f[static_cast<std::size_t>(j)] * std::cos(n * psi) / N;
@@ -54,7 +55,7 @@ response::FourierSeries hub_station_h(const response::BladeModel& m, const respo
   response::Evaluation ev;
   Eigen::VectorXd y, yd, ydd;
   for (int j = 0; j < N; ++j) {
-    const double psi = 2 * M_PI * j / N;
+    const double psi = 2 * kPi * j / N;
     r.y.eval(psi, &y, &yd, &ydd);
     m.evaluate(y, yd, ydd, psi, c, {}, false, ev);
     for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
@@ -122,7 +123,7 @@ HubLoads compute_hub_loads(const Case& c, const response::BladeModel& m, const r
   // One blade's root loads about the center of rotation and about the root offset, rotating frame.
   std::vector<std::array<double, 6>> B(static_cast<std::size_t>(N)), Broot(static_cast<std::size_t>(N));
   for (int j = 0; j < N; ++j) {
-    const double psi = 2 * M_PI * j / N;
+    const double psi = 2 * kPi * j / N;
     B[static_cast<std::size_t>(j)] = blade_root_loads(m, ctl, r, Hhub, psi, false);
     Broot[static_cast<std::size_t>(j)] = about_offset(B[static_cast<std::size_t>(j)], m.e1());
   }
@@ -132,7 +133,7 @@ HubLoads compute_hub_loads(const Case& c, const response::BladeModel& m, const r
   for (int j = 0; j < N; ++j)
     for (int b = 0; b < nb; ++b) {
       const int k = (j + b * N / nb) % N;
-      const double psi = 2 * M_PI * k / N;
+      const double psi = 2 * kPi * k / N;
       const auto& L = B[static_cast<std::size_t>(k)];
       const double s = std::sin(psi), co = std::cos(psi);
       hub[0][static_cast<std::size_t>(j)] += L[2];                   // 5.46 vertical
@@ -155,8 +156,8 @@ HubLoads compute_hub_loads(const Case& c, const response::BladeModel& m, const r
   }
   // 5.57-5.58 for a general lift-curve slope: C = S a (c/R) Rbar / (pi gamma I_b) for forces
   // (nondimensional by m0 Omega^2 l^2), C = M a (c/R) / (pi gamma I_b) for moments (m0 Omega^2 l^3).
-  const double fF = c.rotor.lift_curve_slope * c.blade.chord_over_R * m.Rbar() / (M_PI * c.rotor.lock_number);
-  const double fM = c.rotor.lift_curve_slope * c.blade.chord_over_R / (M_PI * c.rotor.lock_number);
+  const double fF = c.rotor.lift_curve_slope * c.blade.chord_over_R * m.Rbar() / (kPi * c.rotor.lock_number);
+  const double fM = c.rotor.lift_curve_slope * c.blade.chord_over_R / (kPi * c.rotor.lock_number);
   out.CT = fF * out.hub[0].mean;  // the hub means are already divided by I_b
   out.CH = fF * out.hub[2].mean;
   out.CP = -fM * out.hub[5].mean;

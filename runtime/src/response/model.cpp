@@ -200,29 +200,6 @@ const Bound& aero_kernel(AeroModel a, LoadsVariant l) {
 
 }  // namespace
 
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(static_cast<std::size_t>(n), 0.0);
-  w.assign(static_cast<std::size_t>(n), 0.0);
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 0.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const double pk = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = pk;
-      }
-      if (n == 1) p0 = 1.0, p1 = z;
-      dp = n * (z * p1 - p0) / (z * z - 1.0);
-      const double dz = p1 / dp;
-      z -= dz;
-      if (std::fabs(dz) < 1e-16) break;
-    }
-    x[static_cast<std::size_t>(i)] = 0.5 * (1.0 - z);
-    w[static_cast<std::size_t>(i)] = 1.0 / ((1.0 - z * z) * dp * dp);  // (2/((1-z^2) p'^2)) / 2 on [0, 1]
-  }
-}
-
 BladeModel::BladeModel(const Case& c, const Blade& blade, const structure::ModeSet& modes, ModelOptions options)
     : opt_(options), m_(modes.size()) {
   e1_ = blade.root_offset;
@@ -251,8 +228,8 @@ BladeModel::BladeModel(const Case& c, const Blade& blade, const structure::ModeS
   Ib_ = 0.0;
   std::vector<std::pair<double, double>> points;  // (x0, weight)
   if (opt_.span_gauss_points > 0) {
-    std::vector<double> sx, sw;
-    gauss_legendre(opt_.span_gauss_points, sx, sw);
+    std::vector<double> sx(static_cast<std::size_t>(opt_.span_gauss_points)), sw(sx.size());
+    structure::gauss_legendre01(opt_.span_gauss_points, sx.data(), sw.data());
     for (std::size_t i = 0; i < sx.size(); ++i) points.emplace_back(sx[i], sw[i]);
   } else {
     for (int e = 0; e < E; ++e)

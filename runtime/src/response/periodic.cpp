@@ -1,10 +1,5 @@
 #include "hhc/response/periodic.hpp"
 
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
@@ -13,6 +8,8 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "hhc/constants.hpp"
+#include "hhc/response/cvode.hpp"
 #include "hhc/response/unsteady.hpp"
 
 namespace hhc::response {
@@ -93,19 +90,19 @@ std::vector<FloquetExponent> floquet_exponents(const Eigen::MatrixXd& Phi, const
     const std::complex<double> Lj = L(j);
     fe.multiplier_abs = std::abs(Lj);
     fe.multiplier_arg = std::arg(Lj);
-    fe.real = std::log(fe.multiplier_abs) / (2 * M_PI);
+    fe.real = std::log(fe.multiplier_abs) / (2 * kPi);
     // Branch: the averaged-system eigenvalue whose multiplier exp(2 pi lambda) is closest.
     int best = -1;
     double bd = 1e300;
     for (int i = 0; i < n; ++i) {
       if (used[static_cast<std::size_t>(i)]) continue;
-      const double d = std::abs(std::exp(2 * M_PI * lb(i)) - Lj);
+      const double d = std::abs(std::exp(2 * kPi * lb(i)) - Lj);
       if (d < bd) {
         bd = d;
         best = i;
       }
     }
-    double imag = fe.multiplier_arg / (2 * M_PI);
+    double imag = fe.multiplier_arg / (2 * kPi);
     if (best >= 0) {
       used[static_cast<std::size_t>(best)] = true;
       imag += std::round(lb(best).imag() - imag);
@@ -153,7 +150,7 @@ struct OdeData {
     table.assign(static_cast<std::size_t>(2 * nh + 1), Eigen::MatrixXd::Zero(n, n + 1));
     Eigen::MatrixXd Bf(n, n + 1);
     for (int j = 0; j < N; ++j) {
-      const double psi = 2 * M_PI * j / N;
+      const double psi = 2 * kPi * j / N;
       const auto t0 = Clock::now();
       linearize(*model, *controls, *y, H, H_TS, psi, mode, fd_step, B, f, h_predictor);
       jac_time += seconds(t0);
@@ -178,7 +175,7 @@ struct OdeData {
 };
 
 // Z = [p (n), Phi columns (n x n)]: p* = B p + f, Phi* = B Phi.
-int rhs(sunrealtype t, N_Vector Z, N_Vector Zd, void* user) {
+int rhs(double t, const double* Z, double* Zd, void* user) {
   auto* d = static_cast<OdeData*>(user);
   if (d->table_n > 0) {
     d->eval_table(t);
@@ -189,8 +186,8 @@ int rhs(sunrealtype t, N_Vector Z, N_Vector Zd, void* user) {
     ++d->rhs;
   }
   const int n = d->n;
-  Eigen::Map<const Eigen::MatrixXd> z(N_VGetArrayPointer(Z), n, n + 1);
-  Eigen::Map<Eigen::MatrixXd> zd(N_VGetArrayPointer(Zd), n, n + 1);
+  Eigen::Map<const Eigen::MatrixXd> z(Z, n, n + 1);
+  Eigen::Map<Eigen::MatrixXd> zd(Zd, n, n + 1);
   zd.noalias() = d->B * z;
   zd.col(0) += d->f;
   for (int i = 0; i < zd.size(); ++i)
@@ -206,7 +203,7 @@ void downwash(const BladeModel& model, const Controls& c, const FourierSeries& y
   Evaluation ev;
   Eigen::VectorXd a, ad, add;
   for (int j = 0; j < N; ++j) {
-    const double psi = 2 * M_PI * j / N;
+    const double psi = 2 * kPi * j / N;
     y.eval(psi, &a, &ad, &add);
     const auto Hv = model.options().aero == AeroModel::typical_section ? station_values(H_TS, psi) : station_values(H, psi);
     model.evaluate(a, ad, add, psi, c, Hv, false, ev, h_predictor);
@@ -232,26 +229,18 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
   const int ts = model.typical_station();
   const double k_ts = (model.stations()[static_cast<std::size_t>(ts)].x0 + model.e1()) / model.bR();
 
-  SUNContext ctx = nullptr;
-  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
-  const sunindextype N_ode = static_cast<sunindextype>(n * (n + 1));
-  N_Vector Z = N_VNew_Serial(N_ode, ctx);
-  void* cv = CVodeCreate(CV_ADAMS, ctx);
-  SUNNonlinearSolver nls = SUNNonlinSol_FixedPoint(Z, 0, ctx);
   FourierSeries HQ;  // [H; Q_f]: the H predictor's inputs
   const bool predictor = model.options().aero == AeroModel::unsteady && opt.h_predictor != 0.0;
   OdeData data{&model, &controls, &res.y, predictor ? &HQ : &res.H, &res.H_TS, opt.jacobian, opt.fd_step,
                predictor ? opt.h_predictor : 0.0, n, 0, 0.0, {}, {}, 0, {}};
+  AdamsIntegrator cv(static_cast<long>(n) * (n + 1), rhs, &data);
   auto reset_Z = [&]() {
-    Eigen::Map<Eigen::MatrixXd> z(N_VGetArrayPointer(Z), n, n + 1);
+    Eigen::Map<Eigen::MatrixXd> z(cv.state(), n, n + 1);
     z.setZero();
     z.rightCols(n).setIdentity();
   };
   reset_Z();
-  CVodeInit(cv, rhs, 0.0, Z);
-  CVodeSetUserData(cv, &data);
-  CVodeSetNonlinearSolver(cv, nls);
-  CVodeSetMaxNumSteps(cv, 200000);
+  cv.init(0.0, 200000);
   double rtol = opt.rtol_start;
   Eigen::MatrixXd Phi(n, n);
   // One period of the transition matrix and the particular solution (3.29, 3.32), sampled at N azimuths.
@@ -259,22 +248,22 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
                        Eigen::VectorXd& p2pi) -> bool {
     if (opt.tabulate > 0) data.build_table(opt.tabulate | 1);
     reset_Z();
-    CVodeReInit(cv, 0.0, Z);
-    CVodeSStolerances(cv, tol, tol * 1e-3);
+    cv.reinit(0.0);
+    cv.set_tolerances(tol, tol * 1e-3);
     Zs.assign(static_cast<std::size_t>(N), Eigen::MatrixXd());
     for (int j = 0; j <= N; ++j) {
-      const double tout = 2 * M_PI * j / N;
+      const double tout = 2 * kPi * j / N;
       if (j > 0) {
-        sunrealtype t = 0;
-        const int flag = CVode(cv, tout, Z, &t, CV_NORMAL);
-        if (flag < 0) {
-          res.failure = "CVODE failed (flag " + std::to_string(flag) + ") at psi = " + std::to_string(tout);
+        double t = 0;
+        const CvodeStep step = cv.advance(tout, &t);
+        if (!step.ok()) {
+          res.failure = "CVODE failed (" + step.describe() + ") at psi = " + std::to_string(tout);
           return false;
         }
       }
-      if (j < N) Zs[static_cast<std::size_t>(j)] = Eigen::Map<Eigen::MatrixXd>(N_VGetArrayPointer(Z), n, n + 1);
+      if (j < N) Zs[static_cast<std::size_t>(j)] = Eigen::Map<Eigen::MatrixXd>(cv.state(), n, n + 1);
     }
-    Eigen::Map<Eigen::MatrixXd> zT(N_VGetArrayPointer(Z), n, n + 1);
+    Eigen::Map<Eigen::MatrixXd> zT(cv.state(), n, n + 1);
     PhiOut = zT.rightCols(n);
     p2pi = zT.col(0);
     return true;
@@ -357,17 +346,13 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
     Eigen::VectorXd f;
     const int NB = 16;
     for (int j = 0; j < NB; ++j) {
-      linearize(model, controls, res.y, &res.H, &res.H_TS, 2 * M_PI * j / NB, opt.jacobian, opt.fd_step, B, f);
+      linearize(model, controls, res.y, &res.H, &res.H_TS, 2 * kPi * j / NB, opt.jacobian, opt.fd_step, B, f);
       Bbar += B / NB;
     }
     res.floquet = floquet_exponents(Phi, Bbar, labels, weights);
   }
   res.rhs_evaluations = data.rhs;
   res.time_jacobian_s = data.jac_time;
-  CVodeFree(&cv);
-  SUNNonlinSolFree(nls);
-  N_VDestroy(Z);
-  SUNContext_Free(&ctx);
   res.time_total_s = seconds(t_start);
   return res;
 }

@@ -1,15 +1,12 @@
 #include "hhc/response/sensitivity.hpp"
 
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
+#include "hhc/constants.hpp"
+#include "hhc/response/cvode.hpp"
 #include "hhc/response/unsteady.hpp"
 
 namespace hhc::response {
@@ -50,12 +47,12 @@ struct Ode {
 };
 
 // Z = [Phi (n x n), P (n x k)]: Phi* = B Phi, P* = B P + G.
-int rhs(sunrealtype t, N_Vector Z, N_Vector Zd, void* user) {
+int rhs(double t, const double* Z, double* Zd, void* user) {
   auto* d = static_cast<Ode*>(user);
   d->eval(t);
   const int n = d->n, k = d->k;
-  Eigen::Map<const Eigen::MatrixXd> z(N_VGetArrayPointer(Z), n, n + k);
-  Eigen::Map<Eigen::MatrixXd> zd(N_VGetArrayPointer(Zd), n, n + k);
+  Eigen::Map<const Eigen::MatrixXd> z(Z, n, n + k);
+  Eigen::Map<Eigen::MatrixXd> zd(Zd, n, n + k);
   zd.noalias() = d->Bf.leftCols(n) * z;
   zd.rightCols(k) += d->Bf.rightCols(k);
   for (Idx i = 0; i < zd.size(); ++i)
@@ -103,7 +100,7 @@ SensitivityResult periodic_sensitivity(const BladeModel& model, const Controls& 
     Evaluation ev;
     Eigen::VectorXd a, ad, add;
     for (int j = 0; j < N; ++j) {
-      const double psi = 2 * M_PI * j / N;
+      const double psi = 2 * kPi * j / N;
       conv.y.eval(psi, &a, &ad, &add);
       model.evaluate(a, ad, add, psi, controls, {}, false, ev);
       for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[sz(s)].Q;
@@ -133,34 +130,27 @@ SensitivityResult periodic_sensitivity(const BladeModel& model, const Controls& 
     return nd;
   };
   std::vector<Node> tnodes, snodes;
-  for (int j = 0; j < NT; ++j) tnodes.push_back(node_at(2 * M_PI * j / NT));
+  for (int j = 0; j < NT; ++j) tnodes.push_back(node_at(2 * kPi * j / NT));
   if (unsteady)
-    for (int j = 0; j < N; ++j) snodes.push_back(node_at(2 * M_PI * j / N));
+    for (int j = 0; j < N; ++j) snodes.push_back(node_at(2 * kPi * j / N));
 
   auto sdot = [&](int i, double psi) {
     const control::PitchValue p = inputs[sz(i)](psi);
     return Eigen::Vector3d(p.theta, p.dtheta, p.ddtheta);
   };
 
-  SUNContext ctx = nullptr;
-  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
-  N_Vector Z = N_VNew_Serial(static_cast<sunindextype>(n * (n + k)), ctx);
-  void* cv = CVodeCreate(CV_ADAMS, ctx);
-  SUNNonlinearSolver nls = SUNNonlinSol_FixedPoint(Z, 0, ctx);
   Ode ode;
   ode.n = n;
   ode.k = k;
+  AdamsIntegrator cv(static_cast<long>(n) * (n + k), rhs, &ode);
   auto reset_Z = [&]() {
-    Eigen::Map<Eigen::MatrixXd> z(N_VGetArrayPointer(Z), n, n + k);
+    Eigen::Map<Eigen::MatrixXd> z(cv.state(), n, n + k);
     z.setZero();
     z.leftCols(n).setIdentity();
   };
   reset_Z();
-  CVodeInit(cv, rhs, 0.0, Z);
-  CVodeSetUserData(cv, &ode);
-  CVodeSetNonlinearSolver(cv, nls);
-  CVodeSetMaxNumSteps(cv, 200000);
-  CVodeSStolerances(cv, so.rtol, so.rtol * 1e-3);
+  cv.init(0.0, 200000);
+  cv.set_tolerances(so.rtol, so.rtol * 1e-3);
 
   std::vector<FourierSeries> dH(sz(k), FourierSeries::zero(ns, nh)), dQf(sz(k), FourierSeries::zero(ns, nh));
   res.dy.assign(sz(k), FourierSeries::zero(m, nh));
@@ -191,22 +181,22 @@ SensitivityResult periodic_sensitivity(const BladeModel& model, const Controls& 
       }
     }
     reset_Z();
-    CVodeReInit(cv, 0.0, Z);
+    cv.reinit(0.0);
     std::vector<Eigen::MatrixXd> Zs(sz(N));
     bool ok = true;
     for (int j = 0; j <= N && ok; ++j) {
       if (j > 0) {
-        sunrealtype t = 0;
-        const int flag = CVode(cv, 2 * M_PI * j / N, Z, &t, CV_NORMAL);
-        if (flag < 0) {
-          res.failure = "CVODE failed (flag " + std::to_string(flag) + ")";
+        double t = 0;
+        const CvodeStep step = cv.advance(2 * kPi * j / N, &t);
+        if (!step.ok()) {
+          res.failure = "CVODE failed (" + step.describe() + ")";
           ok = false;
         }
       }
-      if (ok && j < N) Zs[sz(j)] = Eigen::Map<Eigen::MatrixXd>(N_VGetArrayPointer(Z), n, n + k);
+      if (ok && j < N) Zs[sz(j)] = Eigen::Map<Eigen::MatrixXd>(cv.state(), n, n + k);
     }
     if (!ok) break;
-    Eigen::Map<Eigen::MatrixXd> zT(N_VGetArrayPointer(Z), n, n + k);
+    Eigen::Map<Eigen::MatrixXd> zT(cv.state(), n, n + k);
     Eigen::FullPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(n, n) - zT.leftCols(n));
     if (lu.rank() < n) {
       res.failure = "periodicity condition singular: a Floquet multiplier equals 1";
@@ -255,10 +245,6 @@ SensitivityResult periodic_sensitivity(const BladeModel& model, const Controls& 
   if (!res.converged && res.failure.empty())
     res.failure = "sensitivity fixed point on dH did not converge in " + std::to_string(max_it) + " iterations";
   if (unsteady) res.dH = dH;
-  CVodeFree(&cv);
-  SUNNonlinSolFree(nls);
-  N_VDestroy(Z);
-  SUNContext_Free(&ctx);
   res.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return res;
 }

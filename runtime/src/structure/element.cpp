@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hhc/constants.hpp"
+
 namespace hhc::structure {
 
 ShapeRows shape_rows(double xi, double h) {
@@ -66,11 +68,10 @@ void add_section(const ShapeRows& s, const Section& p, double wt, ElementMatrice
 }
 
 void gauss_legendre01(int n, double* xi, double* w) {
-  // Abscissae and weights on [-1, 1] by Newton iteration on P_n (Golub-Welsch not needed at this size).
-  if (n < 1 || n > 8) throw std::invalid_argument("gauss_legendre01: n in [1, 8]");
-  const double pi = 3.14159265358979323846;
+  // Abscissae and weights on [-1, 1] by Newton iteration on P_n (Golub-Welsch not needed at these sizes).
+  if (n < 1) throw std::invalid_argument("gauss_legendre01: n >= 1");
   for (int i = 0; i < n; ++i) {
-    double z = std::cos(pi * (i + 0.75) / (n + 0.5));
+    double z = std::cos(kPi * (i + 0.75) / (n + 0.5));
     double dp = 1.0;
     for (int it = 0; it < 100; ++it) {
       double p0 = 1.0, p1 = z;

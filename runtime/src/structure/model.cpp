@@ -33,6 +33,8 @@ FiniteElementModel::FiniteElementModel(const Blade& blade, int elements, double 
   M_ = Eigen::MatrixXd::Zero(n, n);
   K_ = Eigen::MatrixXd::Zero(n, n);
   C_ = Eigen::MatrixXd::Zero(n, n);
+  if (options_.gauss_points < 1 || options_.gauss_points > 8)
+    throw std::invalid_argument("FiniteElementModel: gauss_points in [1, 8]");
   double gx[8], gw[8];
   gauss_legendre01(options_.gauss_points, gx, gw);
   const double h = element_length();

@@ -10,13 +10,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "hhc/constants.hpp"
 #include "hhc/structure/element.hpp"
 
 namespace hhc::trim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::vector<double> gauss01(int n, std::vector<double>& w) {
   std::vector<double> x(static_cast<std::size_t>(n));

@@ -7,6 +7,8 @@
 #include <complex>
 #include <vector>
 
+#include "hhc/constants.hpp"
+
 namespace hhc::response {
 
 // Columns of `c`: [a0, a_c1, a_s1, a_c2, a_s2, ...]; rows: components.
@@ -45,7 +47,7 @@ inline FourierSeries fourier_fit(const Eigen::MatrixXd& samples, int nh) {
   const int N = static_cast<int>(samples.cols());
   FourierSeries s = FourierSeries::zero(static_cast<int>(samples.rows()), nh);
   for (int j = 0; j < N; ++j) {
-    const double psi = 2.0 * M_PI * j / N;
+    const double psi = 2.0 * kPi * j / N;
     s.c.col(0) += samples.col(j) / N;
     for (int n = 1; n <= nh; ++n) {
       s.c.col(2 * n - 1) += samples.col(j) * (2.0 * std::cos(n * psi) / N);

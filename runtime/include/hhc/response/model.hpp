@@ -69,9 +69,6 @@ struct Station {
   Eigen::MatrixXd S;      // m x m: S_kl = int_0^x0 (v_x,k v_x,l + w_x,k w_x,l), the foreshortening
 };
 
-// Gauss-Legendre points and weights on [0, 1], any n >= 1 (Newton on the Legendre polynomial).
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w);
-
 enum ShapeIndex { kV = 0, kW = 1, kPhi = 2, kVx = 3, kWx = 4, kVxx = 5, kWxx = 6, kPhix = 7 };
 
 // Per-station results of one evaluation (for unsteady aerodynamics and hub loads).

@@ -42,7 +42,8 @@ struct ElementMatrices {
 // Integrand of the element matrices at one station (weight not applied).
 void add_section(const ShapeRows& s, const Section& p, double weight, ElementMatrices& out);
 
-// Gauss-Legendre points and weights on [0, 1]; n in [1, 8].
+// Gauss-Legendre points and weights on [0, 1], any n >= 1 (Newton on the Legendre polynomial P_n):
+// the one rule of the runtime (element matrices, blade stations, the span rule of the hub loads).
 void gauss_legendre01(int n, double* xi, double* w);
 
 }  // namespace hhc::structure
