@@ -34,7 +34,9 @@ get_filename_component(HHC_CMAKEDIR ${config_files} DIRECTORY)
 get_filename_component(LIBDIR ${HHC_CMAKEDIR}/../.. ABSOLUTE)
 string(REPLACE "," ";" tools "${TOOLS}")
 set(expected ${HHC_CMAKEDIR}/hhcConfigVersion.cmake ${HHC_CMAKEDIR}/hhcTargets.cmake
-  ${LIBDIR}/libhhc_runtime.a ${PREFIX}/include/hhc/case.hpp ${PREFIX}/include/hhc/structure/modes.hpp
+  ${LIBDIR}/libhhc_case.a ${LIBDIR}/libhhc_control.a ${LIBDIR}/libhhc_structure.a ${LIBDIR}/libhhc_response.a
+  ${LIBDIR}/libhhc_hubloads.a ${LIBDIR}/libhhc_trim.a ${LIBDIR}/libhhc_hhc.a ${PREFIX}/include/hhc/constants.hpp
+  ${PREFIX}/include/hhc/case.hpp ${PREFIX}/include/hhc/structure/modes.hpp
   ${PREFIX}/include/hhc/response/periodic.hpp ${PREFIX}/include/hhc/kernels/generated/kernels.hpp
   ${PREFIX}/include/hhc/kernels/generated/structural.hpp ${PREFIX}/share/hhc/cases/soft_inplane.toml)
 foreach(t ${tools})
