@@ -8,6 +8,7 @@
 
 #include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
+#include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/periodic.hpp"
 #include "hhc/structure/modes.hpp"
@@ -15,7 +16,6 @@
 namespace {
 
 using namespace hhc;
-constexpr double kDeg = M_PI / 180.0;
 
 struct Fixture {
   analysis::RotorAnalysis rotor{load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml")};

@@ -5,12 +5,11 @@
 #include <functional>
 #include <cmath>
 
+#include "hhc/constants.hpp"
+
 namespace hhc::hhcloop {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
-
 // Unwinds a control::Plant callback (identify_by_perturbation, HhcLoop) when a response does not
 // converge; never leaves this file: the functions that run the callbacks return it as a result.
 struct Failed {

@@ -69,9 +69,6 @@ struct Station {
   Eigen::MatrixXd S;      // m x m: S_kl = int_0^x0 (v_x,k v_x,l + w_x,k w_x,l), the foreshortening
 };
 
-// Gauss-Legendre points and weights on [0, 1], any n >= 1 (Newton on the Legendre polynomial).
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w);
-
 enum ShapeIndex { kV = 0, kW = 1, kPhi = 2, kVx = 3, kWx = 4, kVxx = 5, kWxx = 6, kPhix = 7 };
 
 // Per-station results of one evaluation (for unsteady aerodynamics and hub loads).
@@ -102,6 +99,10 @@ struct Evaluation {
   Eigen::MatrixXd R_y, R_yd, R_ydd;  // Jacobians, m x m (filled when requested)
   std::vector<StationLoads> stations;
 };
+
+namespace detail {
+struct BoundKernel;  // a generated kernel bound to the station vector (response/model.cpp)
+}
 
 class BladeModel {
  public:
@@ -142,14 +143,13 @@ class BladeModel {
   int m_ = 0;
   double Gamma_ = 0, Ib_ = 0, bR_ = 0, Rbar_ = 0, e1_ = 0, beta_p_ = 0, CD0_a_ = 0;
   int ts_ = 0;
-  int h_col_ = -1;  // Jacobian column of H in the unsteady aerodynamic kernel
   std::vector<Station> st_;
   Eigen::MatrixXd Kroot_, C_;
-  struct KernelRef;
-  std::vector<int> idx_inertia_, idx_aero_, idx_struct_;
-  const void* k_inertia_ = nullptr;
-  const void* k_aero_ = nullptr;
-  const void* k_struct_ = nullptr;
+  // The generated kernels of these options, bound at compile time through their typed interface
+  // (generated/interface.hpp, hhc::kernels::spec; response/model.cpp).
+  const detail::BoundKernel* k_inertia_ = nullptr;
+  const detail::BoundKernel* k_aero_ = nullptr;
+  const detail::BoundKernel* k_struct_ = nullptr;
 };
 
 // Central-difference Jacobians R_y, R_y*, R_y** of the same evaluation (same kernels, same H and
