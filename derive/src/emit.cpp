@@ -1,5 +1,6 @@
 #include "hhc_derive/emit.hpp"
 
+#include <cctype>
 #include <fstream>
 #include <kainjow/mustache.hpp>
 #include <nlohmann/json.hpp>
@@ -84,6 +85,15 @@ std::string quoted(const std::vector<std::string>& v) {
   return joined(q, ", ");
 }
 
+// A registry name as a C++ identifier of the typed interface: registry names are already
+// identifiers (registry.hpp); refuse anything else instead of emitting code that does not compile.
+std::string symbol_name(const std::string& n) {
+  bool ok = !n.empty() && !std::isdigit(static_cast<unsigned char>(n[0]));
+  for (char c : n) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  if (!ok) throw std::logic_error("emit: registry name '" + n + "' is not a C++ identifier");
+  return n;
+}
+
 }  // namespace
 
 std::map<std::string, std::string> generate_all(const std::string& tdir) {
@@ -138,6 +148,33 @@ std::map<std::string, std::string> generate_all(const std::string& tdir) {
       os.push_back(e);
     }
     d.set("outputs", os);
+    // The typed interface (docs/codegen.md "Typed interface"): every in[] slot and Jacobian column
+    // names its registry symbol; jac[] entries are named {output}_D_{column}.
+    std::vector<std::string> in_syms, col_syms;
+    for (const auto& n : p.inputs) in_syms.push_back("Symbol::" + symbol_name(n));
+    for (const auto& n : p.jac_inputs) col_syms.push_back("Symbol::" + symbol_name(n));
+    d.set("in_symbols", joined(in_syms, ", "));
+    d.set("col_symbols", joined(col_syms, ", "));
+    mst::data cols{mst::data::type::list};
+    for (std::size_t j = 0; j < p.jac_inputs.size(); ++j) {
+      mst::data e;
+      e.set("name", p.jac_inputs[j]);
+      e.set("index", std::to_string(j));
+      cols.push_back(e);
+    }
+    d.set("columns", cols);
+    mst::data jrows{mst::data::type::list};
+    const std::size_t nj = p.jac_inputs.size();
+    for (std::size_t i = 0; nj > 0 && i < p.outputs.size(); ++i) {
+      std::vector<std::string> entries;
+      for (std::size_t j = 0; j < nj; ++j)
+        entries.push_back(symbol_name(p.outputs[i].name) + "_D_" + symbol_name(p.jac_inputs[j]) + " = " + std::to_string(i * nj + j));
+      mst::data e;
+      e.set("entries", joined(entries, ", "));
+      jrows.push_back(e);
+    }
+    d.set("jac_rows", jrows);
+    d.set("has_columns", nj > 0 ? mst::data::type::bool_true : mst::data::type::bool_false);
     d.set("load_code", joined(kc.load_lines, "\n"));
     std::vector<std::string> jassign;
     for (const auto& [k, r] : kc.jac_refs) jassign.push_back("    jac[" + std::to_string(k) + "] = " + r + ";");
@@ -146,10 +183,7 @@ std::map<std::string, std::string> generate_all(const std::string& tdir) {
     d.set("has_jac", p.with_jacobian ? mst::data::type::bool_true : mst::data::type::bool_false);
     files[p.name + ".hpp"] = render(tdir, "kernel.hpp.mustache", d);
     files[p.name + ".cpp"] = render(tdir, "kernel.cpp.mustache", d);
-    mst::data k;
-    k.set("name", p.name);
-    k.set("description", p.description);
-    kernels_list.push_back(k);
+    kernels_list.push_back(d);  // the index and the typed interface (interface.hpp) read it
     nlohmann::ordered_json mk;
     mk["name"] = p.name;
     mk["description"] = p.description;
@@ -164,8 +198,22 @@ std::map<std::string, std::string> generate_all(const std::string& tdir) {
                         {"sqrt", kc.ops_total.sqrt}, {"trig", kc.ops_total.trig}, {"pow", kc.ops_total.pow}};
     manifest["kernels"].push_back(mk);
   }
+  // The registry's kernel-input symbols (every symbol but the intermediates), in creation order.
+  mst::data syms{mst::data::type::list};
+  int n_sym = 0;
+  for (const SymbolInfo& s : Registry::instance().all()) {
+    if (s.kind == SymbolKind::Intermediate) continue;
+    mst::data e;
+    e.set("name", symbol_name(s.name));
+    e.set("index", std::to_string(n_sym++));
+    e.set("description", s.description);
+    syms.push_back(e);
+  }
   mst::data idx;
   idx.set("kernels", kernels_list);
+  idx.set("symbols", syms);
+  idx.set("n_symbols", std::to_string(n_sym));
+  files["interface.hpp"] = render(tdir, "interface.hpp.mustache", idx);
   files["kernels.hpp"] = render(tdir, "index.hpp.mustache", idx);
   files["kernels.cpp"] = render(tdir, "index.cpp.mustache", idx);
   files["manifest.json"] = manifest.dump(2) + "\n";

@@ -5,7 +5,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "generated/kernels.hpp"
+#include "generated/interface.hpp"
 #include "hhc/structure/element.hpp"
 
 namespace hhc::response {
@@ -38,54 +38,165 @@ control::PitchValue Controls::root_pitch(double psi) const {
   return p;
 }
 
+namespace detail {
+
+// A generated kernel bound to the station vector: its function, sizes, the station slot of each
+// input and, per Jacobian column, its local index and pitch index (-1: none).
+struct BoundKernel {
+  hk::KernelFn fn = nullptr;
+  int n_in = 0, n_out = 0, n_jac = 0;
+  std::vector<int> slot_of_input, local_of_col, theta_of_col;
+  int h_col = -1;  // Jacobian column of H (unsteady aerodynamics), -1 if the kernel does not take H
+};
+
+}  // namespace detail
+
 namespace {
 
-// The station vector: every quantity a kernel may take, in one fixed order. The first kLocals
-// depend on the generalized coordinates (the modal Jacobian's chain goes through them).
+using hk::Symbol;
+
+// The station vector holds every registry symbol (hk::Symbol, generated/interface.hpp), indexed by
+// symbol; the kernels' inputs are gathered from it through their generated in_symbols.
+constexpr int kSymbols = hk::symbol_count;
+constexpr int slot(Symbol s) { return hk::index(s); }
+
+// The locals: the symbols that depend on the generalized coordinates, in the order of the chain
+// rule G * L of evaluate() (the modal Jacobians are sums over this order).
 enum Local {
   L_v, L_w, L_phi, L_vx, L_wx, L_vd, L_wd, L_phid, L_vxd, L_wxd, L_vdd, L_wdd, L_phidd, L_vxdd, L_wxdd,
   L_u, L_ud, L_udd, L_vxx, L_wxx, L_phix, kLocals
 };
-const char* const kNames[] = {
-    "v", "w", "phi", "v_x", "w_x", "v_d", "w_d", "phi_d", "v_x_d", "w_x_d", "v_dd", "w_dd", "phi_dd",
-    "v_x_dd", "w_x_dd", "u", "u_d", "u_dd", "v_xx", "w_xx", "phi_x",
-    // not state-dependent:
-    "theta_G", "theta_G_d", "theta_G_dd", "H", "H_TS", "Q_TS", "psi", "x0", "e1", "beta_p", "mu",
-    "lambda", "Rbar", "bR", "x_A", "CD0_a", "k_nc", "s_rf", "m", "x_I", "I_m2", "I_m3", "EI_lag",
-    "EI_flap", "GJ"};
-constexpr int kNumNames = sizeof kNames / sizeof kNames[0];
-enum Param {
-  P_thetaG = kLocals, P_thetaGd, P_thetaGdd, P_H, P_HTS, P_QTS, P_psi, P_x0, P_e1, P_betap, P_mu, P_lambda,
-  P_Rbar, P_bR, P_xA, P_CD0a, P_knc, P_srf, P_m, P_xI, P_Im2, P_Im3, P_EIlag, P_EIflap, P_GJ
-};
-static_assert(P_GJ + 1 == kNumNames, "station vector layout");
-
-int name_index(const char* n) {
-  for (int i = 0; i < kNumNames; ++i)
-    if (std::string(n) == kNames[i]) return i;
+constexpr Symbol kLocalSymbol[kLocals] = {
+    Symbol::v,      Symbol::w,      Symbol::phi,   Symbol::v_x,    Symbol::w_x,   Symbol::v_d,     Symbol::w_d,
+    Symbol::phi_d,  Symbol::v_x_d,  Symbol::w_x_d, Symbol::v_dd,   Symbol::w_dd,  Symbol::phi_dd,  Symbol::v_x_dd,
+    Symbol::w_x_dd, Symbol::u,      Symbol::u_d,   Symbol::u_dd,   Symbol::v_xx,  Symbol::w_xx,    Symbol::phi_x};
+constexpr int local_of(Symbol s) {
+  for (int i = 0; i < kLocals; ++i)
+    if (kLocalSymbol[i] == s) return i;
   return -1;
 }
-
-const hk::KernelInfo& need(const std::string& name) {
-  const hk::KernelInfo* k = hk::find_kernel(name);
-  if (!k) throw std::runtime_error("generated kernel '" + name + "' not found: regenerate generated/");
-  return *k;
+// The pitch inputs of ParameterJacobians::R_theta / Q_theta: theta_G, theta_G_d, theta_G_dd.
+constexpr int theta_of(Symbol s) {
+  return s == Symbol::theta_G ? 0 : s == Symbol::theta_G_d ? 1 : s == Symbol::theta_G_dd ? 2 : -1;
 }
 
-std::vector<int> map_inputs(const hk::KernelInfo& k) {
-  std::vector<int> idx(static_cast<std::size_t>(k.n_in));
-  for (int i = 0; i < k.n_in; ++i) {
-    idx[static_cast<std::size_t>(i)] = name_index(k.in_names[i]);
-    if (idx[static_cast<std::size_t>(i)] < 0)
-      throw std::runtime_error(std::string("kernel ") + k.name + " takes an input the runtime does not provide: " +
-                               k.in_names[i]);
+// Whether evaluate() fills the station slot of s. No default: a symbol added to the registry is a
+// -Wswitch error here until the runtime says whether it provides it.
+constexpr bool filled(Symbol s) {
+  switch (s) {
+    case Symbol::v: case Symbol::v_d: case Symbol::v_dd: case Symbol::w: case Symbol::w_d: case Symbol::w_dd:
+    case Symbol::phi: case Symbol::phi_d: case Symbol::phi_dd: case Symbol::v_x: case Symbol::v_x_d:
+    case Symbol::v_x_dd: case Symbol::w_x: case Symbol::w_x_d: case Symbol::w_x_dd: case Symbol::v_xx:
+    case Symbol::w_xx: case Symbol::phi_x: case Symbol::u: case Symbol::u_d: case Symbol::u_dd:
+    case Symbol::theta_G: case Symbol::theta_G_d: case Symbol::theta_G_dd: case Symbol::H: case Symbol::H_TS:
+    case Symbol::Q_TS: case Symbol::psi: case Symbol::x0: case Symbol::e1: case Symbol::beta_p: case Symbol::mu:
+    case Symbol::lambda: case Symbol::Rbar: case Symbol::bR: case Symbol::x_A: case Symbol::CD0_a:
+    case Symbol::m: case Symbol::x_I: case Symbol::I_m2: case Symbol::I_m3: case Symbol::k_nc: case Symbol::s_rf:
+    case Symbol::EI_lag: case Symbol::EI_flap: case Symbol::GJ:
+      return true;
+    case Symbol::v_xx_d: case Symbol::w_xx_d: case Symbol::phi_x_d:
+      return false;  // no kernel takes them (the structural operator is not differentiated in psi)
   }
-  return idx;
+  return false;
+}
+// Jacobian columns the model uses: locals (chain rule), the pitch (parameter Jacobians) and the
+// aerodynamic states (H through h_col; H_TS, Q_TS are held by the typical-section iteration).
+constexpr bool chained(Symbol s) {
+  return local_of(s) >= 0 || theta_of(s) >= 0 || s == Symbol::H || s == Symbol::H_TS || s == Symbol::Q_TS;
 }
 
-std::string suffix(LoadsVariant l) {
-  return l == LoadsVariant::implicit ? "" : l == LoadsVariant::ordered ? "_ordered" : "_ordered_report";
+using Bound = detail::BoundKernel;
+
+// The one place a kernel's typed interface (hk::spec::NAME) is read: a kernel input the station
+// fill does not provide, or a Jacobian column the model would drop, does not compile.
+template <class K>
+constexpr bool inputs_filled() {
+  for (Symbol s : K::in_symbols)
+    if (!filled(s)) return false;
+  return true;
 }
+template <class K>
+constexpr bool columns_chained() {
+  for (Symbol s : K::col_symbols)
+    if (!chained(s)) return false;
+  return true;
+}
+template <class K>
+const Bound& bound() {
+  static_assert(inputs_filled<K>(), "a kernel takes an input that BladeModel::evaluate does not fill");
+  static_assert(columns_chained<K>(), "a kernel has a Jacobian column that BladeModel::evaluate does not chain");
+  static const Bound b = [] {
+    Bound r;
+    r.fn = K::fn;
+    r.n_in = K::n_in, r.n_out = K::n_out, r.n_jac = K::n_jac;
+    for (Symbol s : K::in_symbols) r.slot_of_input.push_back(slot(s));
+    for (int j = 0; j < K::n_jac; ++j) {
+      const Symbol s = K::col_symbols[static_cast<std::size_t>(j)];
+      r.local_of_col.push_back(local_of(s));
+      r.theta_of_col.push_back(theta_of(s));
+      if (s == Symbol::H) r.h_col = j;
+    }
+    return r;
+  }();
+  return b;
+}
+
+// Output layouts evaluate() relies on (every variant of a family shares its implicit kernel's).
+namespace ks = hk::spec;
+using AeroOut = ks::aero_unsteady::Out;
+using InertiaOut = ks::inertia::Out;
+using StructOut = ks::structural::Out;
+template <class K>
+constexpr bool aero_layout() {
+  return K::n_out == 7 && K::Out::P_xa == 0 && K::Out::P_ya == 1 && K::Out::P_za == 2 && K::Out::q_xa == 3 &&
+         K::Out::q_ya == 4 && K::Out::q_za == 5 && K::Out::Q == 6;
+}
+template <class K>
+constexpr bool inertia_layout() {
+  return K::n_out == 6 && K::Out::P_xi == 0 && K::Out::P_yi == 1 && K::Out::P_zi == 2 && K::Out::q_xi == 3 &&
+         K::Out::q_yi == 4 && K::Out::q_zi == 5;
+}
+static_assert(aero_layout<ks::aero_unsteady>() && aero_layout<ks::aero_unsteady_ordered>() &&
+                  aero_layout<ks::aero_unsteady_ordered_report>() && aero_layout<ks::aero_quasisteady>() &&
+                  aero_layout<ks::aero_quasisteady_ordered>() && aero_layout<ks::aero_quasisteady_ordered_report>() &&
+                  aero_layout<ks::aero_typical_section>() && aero_layout<ks::aero_typical_section_ordered>() &&
+                  aero_layout<ks::aero_typical_section_ordered_report>(),
+              "aerodynamic kernels: out = [P_xa, P_ya, P_za, q_xa, q_ya, q_za, Q]");
+static_assert(inertia_layout<ks::inertia>() && inertia_layout<ks::inertia_ordered>() &&
+                  inertia_layout<ks::inertia_ordered_report>(),
+              "inertia kernels: out = [P_xi, P_yi, P_zi, q_xi, q_yi, q_zi]");
+static_assert(ks::structural::n_out == 6 && StructOut::M_v == 0 && StructOut::M_w == 1 && StructOut::c_vx == 2 &&
+                  StructOut::c_wx == 3 && StructOut::c_phix == 4 && StructOut::c_phi == 5,
+              "structural kernel: out = [M_v, M_w, c_vx, c_wx, c_phix, c_phi]");
+static_assert(ks::aero_unsteady::Col::H >= 0, "the unsteady kernel has a Jacobian column for H");
+
+const Bound& inertia_kernel(LoadsVariant l) {
+  switch (l) {
+    case LoadsVariant::implicit: return bound<ks::inertia>();
+    case LoadsVariant::ordered: return bound<ks::inertia_ordered>();
+    case LoadsVariant::ordered_report: return bound<ks::inertia_ordered_report>();
+  }
+  throw std::logic_error("inertia_kernel: unknown loads variant");
+}
+
+const Bound& aero_kernel(AeroModel a, LoadsVariant l) {
+  switch (a) {
+    case AeroModel::unsteady:
+      return l == LoadsVariant::implicit  ? bound<ks::aero_unsteady>()
+             : l == LoadsVariant::ordered ? bound<ks::aero_unsteady_ordered>()
+                                          : bound<ks::aero_unsteady_ordered_report>();
+    case AeroModel::quasisteady:
+      return l == LoadsVariant::implicit  ? bound<ks::aero_quasisteady>()
+             : l == LoadsVariant::ordered ? bound<ks::aero_quasisteady_ordered>()
+                                          : bound<ks::aero_quasisteady_ordered_report>();
+    case AeroModel::typical_section:
+      return l == LoadsVariant::implicit  ? bound<ks::aero_typical_section>()
+             : l == LoadsVariant::ordered ? bound<ks::aero_typical_section_ordered>()
+                                          : bound<ks::aero_typical_section_ordered_report>();
+  }
+  throw std::logic_error("aero_kernel: unknown aerodynamic model");
+}
+
 
 }  // namespace
 
@@ -208,20 +319,9 @@ BladeModel::BladeModel(const Case& c, const Blade& blade, const structure::ModeS
   if (root.pitch_spring) Kroot_ += *root.pitch_spring * phi0 * phi0.transpose();
   C_ = modes.modal_damping();
 
-  const auto& ki = need("inertia" + suffix(opt_.loads));
-  const auto& ks = need("structural");
-  const std::string aero_name = opt_.aero == AeroModel::unsteady      ? "aero_unsteady"
-                                : opt_.aero == AeroModel::quasisteady ? "aero_quasisteady"
-                                                                      : "aero_typical_section";
-  const auto& ka = need(aero_name + suffix(opt_.loads));
-  k_inertia_ = &ki;
-  k_struct_ = &ks;
-  k_aero_ = &ka;
-  idx_inertia_ = map_inputs(ki);
-  idx_struct_ = map_inputs(ks);
-  idx_aero_ = map_inputs(ka);
-  for (int j = 0; j < ka.n_jac; ++j)
-    if (std::string(ka.in_names[ka.jac_cols[j]]) == "H") h_col_ = j;
+  k_inertia_ = &inertia_kernel(opt_.loads);
+  k_struct_ = &bound<ks::structural>();
+  k_aero_ = &aero_kernel(opt_.aero, opt_.loads);
 }
 
 namespace {
@@ -231,20 +331,20 @@ struct Call {
   std::vector<double> in, out, jac;
 };
 
-void call(const hk::KernelInfo& k, const std::vector<int>& idx, const double* station, bool jacobians, Call& c) {
+void call(const Bound& k, const double* station, bool jacobians, Call& c) {
   c.in.resize(static_cast<std::size_t>(k.n_in));
   c.out.resize(static_cast<std::size_t>(k.n_out));
-  for (int i = 0; i < k.n_in; ++i) c.in[static_cast<std::size_t>(i)] = station[idx[static_cast<std::size_t>(i)]];
+  for (int i = 0; i < k.n_in; ++i)
+    c.in[static_cast<std::size_t>(i)] = station[k.slot_of_input[static_cast<std::size_t>(i)]];
   if (jacobians) c.jac.resize(static_cast<std::size_t>(k.n_out * k.n_jac));
   k.fn(c.in.data(), c.out.data(), jacobians ? c.jac.data() : nullptr);
 }
 
 // Accumulate G(k, local) += sum_o coef(k, o) * d out_o / d local.
-void accumulate(const hk::KernelInfo& k, const std::vector<int>& idx, const Call& c, const Eigen::MatrixXd& coef,
-                Eigen::MatrixXd& G) {
+void accumulate(const Bound& k, const Call& c, const Eigen::MatrixXd& coef, Eigen::MatrixXd& G) {
   for (int j = 0; j < k.n_jac; ++j) {
-    const int loc = idx[static_cast<std::size_t>(k.jac_cols[j])];
-    if (loc >= kLocals) continue;  // theta_G, H: not functions of the generalized coordinates
+    const int loc = k.local_of_col[static_cast<std::size_t>(j)];
+    if (loc < 0) continue;  // theta_G, H: not functions of the generalized coordinates
     for (int o = 0; o < coef.cols(); ++o) {
       const double d = c.jac[static_cast<std::size_t>(o * k.n_jac + j)];
       if (d != 0.0) G.col(loc) += coef.col(o) * d;
@@ -253,14 +353,13 @@ void accumulate(const hk::KernelInfo& k, const std::vector<int>& idx, const Call
 }
 
 // Gp(k, c) += sum_o coef(k, o) * d out_o / d theta_G^(c), c = 0, 1, 2 (theta_G, theta_G_d, theta_G_dd).
-void accumulate_theta(const hk::KernelInfo& k, const std::vector<int>& idx, const Call& c, const Eigen::MatrixXd& coef,
-                      Eigen::MatrixXd& Gp) {
+void accumulate_theta(const Bound& k, const Call& c, const Eigen::MatrixXd& coef, Eigen::MatrixXd& Gp) {
   for (int j = 0; j < k.n_jac; ++j) {
-    const int loc = idx[static_cast<std::size_t>(k.jac_cols[j])];
-    if (loc < P_thetaG || loc > P_thetaGdd) continue;
+    const int th = k.theta_of_col[static_cast<std::size_t>(j)];
+    if (th < 0) continue;
     for (int o = 0; o < coef.cols(); ++o) {
       const double d = c.jac[static_cast<std::size_t>(o * k.n_jac + j)];
-      if (d != 0.0) Gp.col(loc - P_thetaG) += coef.col(o) * d;
+      if (d != 0.0) Gp.col(th) += coef.col(o) * d;
     }
   }
 }
@@ -286,9 +385,9 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
     pj->Q_ydd = Eigen::MatrixXd::Zero(ns_total, m_);
     pj->Q_theta = Eigen::MatrixXd::Zero(ns_total, 3);
   }
-  const auto& ki = *static_cast<const hk::KernelInfo*>(k_inertia_);
-  const auto& ks = *static_cast<const hk::KernelInfo*>(k_struct_);
-  const auto& ka = *static_cast<const hk::KernelInfo*>(k_aero_);
+  const Bound& ki = *k_inertia_;
+  const Bound& kst = *k_struct_;
+  const Bound& ka = *k_aero_;
   out.R = Kroot_ * y + C_ * yd;
   if (jacobians) {
     out.R_y = Kroot_;
@@ -297,7 +396,7 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
   }
   out.stations.resize(st_.size());
   const control::PitchValue root = ctl.root_pitch(psi);
-  double sv[kNumNames] = {};
+  double sv[kSymbols] = {};
   Call ci, cs, ca;
   Eigen::MatrixXd G(m_, kLocals), coef_i(m_, 6), coef_s(m_, 6), coef_a(m_, 7), L(kLocals, m_);
   for (std::size_t n = 0; n < st_.size(); ++n) {
@@ -305,60 +404,61 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
     const double w = s.weight;
     // Kinematics at the station from the modal coordinates (Eqn 3.2).
     const Eigen::VectorXd d0 = s.shape.transpose() * y, d1 = s.shape.transpose() * yd, d2 = s.shape.transpose() * ydd;
-    sv[L_v] = d0(kV), sv[L_w] = d0(kW), sv[L_phi] = d0(kPhi), sv[L_vx] = d0(kVx), sv[L_wx] = d0(kWx);
-    sv[L_vd] = d1(kV), sv[L_wd] = d1(kW), sv[L_phid] = d1(kPhi), sv[L_vxd] = d1(kVx), sv[L_wxd] = d1(kWx);
-    sv[L_vdd] = d2(kV), sv[L_wdd] = d2(kW), sv[L_phidd] = d2(kPhi), sv[L_vxdd] = d2(kVx), sv[L_wxdd] = d2(kWx);
-    sv[L_vxx] = d0(kVxx), sv[L_wxx] = d0(kWxx), sv[L_phix] = d0(kPhix);
+    using S = Symbol;
+    auto at = [&sv](Symbol q) -> double& { return sv[slot(q)]; };
+    at(S::v) = d0(kV), at(S::w) = d0(kW), at(S::phi) = d0(kPhi), at(S::v_x) = d0(kVx), at(S::w_x) = d0(kWx);
+    at(S::v_d) = d1(kV), at(S::w_d) = d1(kW), at(S::phi_d) = d1(kPhi), at(S::v_x_d) = d1(kVx), at(S::w_x_d) = d1(kWx);
+    at(S::v_dd) = d2(kV), at(S::w_dd) = d2(kW), at(S::phi_dd) = d2(kPhi), at(S::v_x_dd) = d2(kVx),
+    at(S::w_x_dd) = d2(kWx);
+    at(S::v_xx) = d0(kVxx), at(S::w_xx) = d0(kWxx), at(S::phi_x) = d0(kPhix);
     Eigen::VectorXd Sy = s.S * y, Syd = s.S * yd, Sydd = s.S * ydd;
     if (opt_.axial_displacement) {
-      sv[L_u] = -0.5 * y.dot(Sy);
-      sv[L_ud] = -y.dot(Syd);
-      sv[L_udd] = -(yd.dot(Syd) + y.dot(Sydd));
+      at(S::u) = -0.5 * y.dot(Sy);
+      at(S::u_d) = -y.dot(Syd);
+      at(S::u_dd) = -(yd.dot(Syd) + y.dot(Sydd));
     } else {
-      sv[L_u] = sv[L_ud] = sv[L_udd] = 0.0;
+      at(S::u) = at(S::u_d) = at(S::u_dd) = 0.0;
     }
-    sv[P_thetaG] = root.theta + s.twist;
-    sv[P_thetaGd] = root.dtheta;
-    sv[P_thetaGdd] = root.ddtheta;
-    sv[P_H] = opt_.aero == AeroModel::unsteady && !H.empty() ? H[n] : 0.0;
-    sv[P_HTS] = opt_.aero == AeroModel::typical_section && H.size() >= 2 ? H[0] : 0.0;
-    sv[P_QTS] = opt_.aero == AeroModel::typical_section && H.size() >= 2 ? H[1] : 1.0;
-    sv[P_psi] = psi, sv[P_x0] = s.x0, sv[P_e1] = e1_, sv[P_betap] = beta_p_, sv[P_mu] = ctl.mu;
-    sv[P_lambda] = ctl.lambda, sv[P_Rbar] = Rbar_, sv[P_bR] = bR_, sv[P_xA] = s.x_A, sv[P_CD0a] = CD0_a_;
-    sv[P_knc] = opt_.apparent_mass ? 1.0 : 0.0;
-    sv[P_srf] = 1.0;
-    sv[P_m] = s.m, sv[P_xI] = s.x_I, sv[P_Im2] = s.I_m2, sv[P_Im3] = s.I_m3;
-    sv[P_EIlag] = s.EI_lag, sv[P_EIflap] = s.EI_flap, sv[P_GJ] = s.GJ;
+    at(S::theta_G) = root.theta + s.twist;
+    at(S::theta_G_d) = root.dtheta;
+    at(S::theta_G_dd) = root.ddtheta;
+    at(S::H) = opt_.aero == AeroModel::unsteady && !H.empty() ? H[n] : 0.0;
+    at(S::H_TS) = opt_.aero == AeroModel::typical_section && H.size() >= 2 ? H[0] : 0.0;
+    at(S::Q_TS) = opt_.aero == AeroModel::typical_section && H.size() >= 2 ? H[1] : 1.0;
+    at(S::psi) = psi, at(S::x0) = s.x0, at(S::e1) = e1_, at(S::beta_p) = beta_p_, at(S::mu) = ctl.mu;
+    at(S::lambda) = ctl.lambda, at(S::Rbar) = Rbar_, at(S::bR) = bR_, at(S::x_A) = s.x_A, at(S::CD0_a) = CD0_a_;
+    at(S::k_nc) = opt_.apparent_mass ? 1.0 : 0.0;
+    at(S::s_rf) = 1.0;
+    at(S::m) = s.m, at(S::x_I) = s.x_I, at(S::I_m2) = s.I_m2, at(S::I_m3) = s.I_m3;
+    at(S::EI_lag) = s.EI_lag, at(S::EI_flap) = s.EI_flap, at(S::GJ) = s.GJ;
 
-    call(ki, idx_inertia_, sv, jacobians, ci);
-    call(ks, idx_struct_, sv, jacobians, cs);
+    call(ki, sv, jacobians, ci);
+    call(kst, sv, jacobians, cs);
     double Pa[7] = {0, 0, 0, 0, 0, 0, 0};
     if (opt_.aerodynamics) {
       if (opt_.reverse_flow == ReverseFlow::eqn_4_29) {
         // 4.29: s_rf = sign(U_y''), from the kinematics kernel at the same state.
-        static const hk::KernelInfo& kk = need("kinematics");
-        static const std::vector<int> idx_k = map_inputs(kk);
         Call ck;
-        call(kk, idx_k, sv, false, ck);
-        sv[P_srf] = ck.out[2] < 0.0 ? -1.0 : 1.0;
+        call(bound<ks::kinematics>(), sv, false, ck);
+        at(S::s_rf) = ck.out[ks::kinematics::Out::U_y2] < 0.0 ? -1.0 : 1.0;
       }
-      call(ka, idx_aero_, sv, jacobians, ca);
+      call(ka, sv, jacobians, ca);
       for (int i = 0; i < 7; ++i) Pa[i] = ca.out[static_cast<std::size_t>(i)];
       // H predictor: the loads are affine in H, so H_eff = H_f + kappa (Q - Q_f) is applied exactly
       // through the kernel's H column; the Jacobian gains kappa dloads/dH dQ/dlocal.
-      if (opt_.aero == AeroModel::unsteady && h_predictor != 0.0 && H.size() == 2 * st_.size() && h_col_ >= 0) {
-        const double dH = h_predictor * (Pa[6] - H[st_.size() + n]);
+      if (opt_.aero == AeroModel::unsteady && h_predictor != 0.0 && H.size() == 2 * st_.size() && ka.h_col >= 0) {
+        const double dH = h_predictor * (Pa[AeroOut::Q] - H[st_.size() + n]);
         if (!jacobians) {
-          sv[P_H] += dH;
-          call(ka, idx_aero_, sv, false, ca);
+          at(S::H) += dH;
+          call(ka, sv, false, ca);
           for (int i = 0; i < 6; ++i) Pa[i] = ca.out[static_cast<std::size_t>(i)];
         } else {
           const int nj = ka.n_jac;
           for (int i = 0; i < 6; ++i) {
-            const double dLdH = ca.jac[static_cast<std::size_t>(i * nj + h_col_)];
+            const double dLdH = ca.jac[static_cast<std::size_t>(i * nj + ka.h_col)];
             Pa[i] += dH * dLdH;
             for (int j = 0; j < nj; ++j)
-              ca.jac[static_cast<std::size_t>(i * nj + j)] += h_predictor * dLdH * ca.jac[static_cast<std::size_t>(6 * nj + j)];
+              ca.jac[static_cast<std::size_t>(i * nj + j)] += h_predictor * dLdH * ca.jac[static_cast<std::size_t>(AeroOut::Q * nj + j)];
           }
         }
       }
@@ -371,10 +471,10 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
       sl.P[i] = Pi[i] + G_ * Pa[i];
       sl.q[i] = Pi[3 + i] + gq * Pa[3 + i];
     }
-    sl.v = sv[L_v];
-    sl.w = sv[L_w];
+    sl.v = at(S::v);
+    sl.w = at(S::w);
     for (int i = 0; i < 6; ++i) sl.elastic[i] = Ps[i];
-    sl.Q = Pa[6];
+    sl.Q = Pa[AeroOut::Q];
     // Residual contributions (virtual work; docs/response.md).
     const auto& sh = s.shape;
     out.R += w * (Ps[0] * sh.col(kVxx) + Ps[1] * sh.col(kWxx) + Ps[2] * sh.col(kVx) + Ps[3] * sh.col(kWx) +
@@ -397,28 +497,29 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
     coef_i.col(4) = w * sh.col(kWx);
     coef_i.col(5) = -w * sh.col(kVx);
     G.setZero();
-    accumulate(ks, idx_struct_, cs, coef_s, G);
-    accumulate(ki, idx_inertia_, ci, coef_i, G);
+    accumulate(kst, cs, coef_s, G);
+    accumulate(ki, ci, coef_i, G);
     if (opt_.aerodynamics) {
       for (int i = 0; i < 3; ++i) coef_a.col(i) = G_ * coef_i.col(i);
       for (int i = 3; i < 6; ++i) coef_a.col(i) = gq * coef_i.col(i);
       coef_a.col(6).setZero();  // Q is an output for the augmented states, not a load
-      accumulate(ka, idx_aero_, ca, coef_a, G);
+      accumulate(ka, ca, coef_a, G);
     }
     Eigen::RowVectorXd Gq;  // dQ/dlocal of this station (parameter Jacobians, aerodynamics on)
     if (pj) {
-      accumulate_theta(ks, idx_struct_, cs, coef_s, pj->R_theta);
-      accumulate_theta(ki, idx_inertia_, ci, coef_i, pj->R_theta);
+      accumulate_theta(kst, cs, coef_s, pj->R_theta);
+      accumulate_theta(ki, ci, coef_i, pj->R_theta);
       if (opt_.aerodynamics) {
-        accumulate_theta(ka, idx_aero_, ca, coef_a, pj->R_theta);
+        accumulate_theta(ka, ca, coef_a, pj->R_theta);
         const int nj = ka.n_jac;
         Gq = Eigen::RowVectorXd::Zero(kLocals);
         for (int j = 0; j < nj; ++j) {
-          const int loc = idx_aero_[static_cast<std::size_t>(ka.jac_cols[j])];
-          const double dq = ca.jac[static_cast<std::size_t>(6 * nj + j)];  // output 6: Q
-          if (loc < kLocals) Gq(loc) += dq;
-          else if (loc >= P_thetaG && loc <= P_thetaGdd) pj->Q_theta(static_cast<Eigen::Index>(n), loc - P_thetaG) += dq;
-          if (j == h_col_ && opt_.aero == AeroModel::unsteady)
+          const int loc = ka.local_of_col[static_cast<std::size_t>(j)];
+          const int th = ka.theta_of_col[static_cast<std::size_t>(j)];
+          const double dq = ca.jac[static_cast<std::size_t>(AeroOut::Q * nj + j)];
+          if (loc >= 0) Gq(loc) += dq;
+          else if (th >= 0) pj->Q_theta(static_cast<Eigen::Index>(n), th) += dq;
+          if (j == ka.h_col && opt_.aero == AeroModel::unsteady)
             for (int i = 0; i < 6; ++i)
               pj->R_H.col(static_cast<Eigen::Index>(n)) += coef_a.col(i) * ca.jac[static_cast<std::size_t>(i * nj + j)];
         }

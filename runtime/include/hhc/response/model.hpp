@@ -103,6 +103,10 @@ struct Evaluation {
   std::vector<StationLoads> stations;
 };
 
+namespace detail {
+struct BoundKernel;  // a generated kernel bound to the station vector (response/model.cpp)
+}
+
 class BladeModel {
  public:
   // blade: the tuned blade (structure::apply_frequency_targets) whose modes are `modes`.
@@ -142,14 +146,13 @@ class BladeModel {
   int m_ = 0;
   double Gamma_ = 0, Ib_ = 0, bR_ = 0, Rbar_ = 0, e1_ = 0, beta_p_ = 0, CD0_a_ = 0;
   int ts_ = 0;
-  int h_col_ = -1;  // Jacobian column of H in the unsteady aerodynamic kernel
   std::vector<Station> st_;
   Eigen::MatrixXd Kroot_, C_;
-  struct KernelRef;
-  std::vector<int> idx_inertia_, idx_aero_, idx_struct_;
-  const void* k_inertia_ = nullptr;
-  const void* k_aero_ = nullptr;
-  const void* k_struct_ = nullptr;
+  // The generated kernels of these options, bound at compile time through their typed interface
+  // (generated/interface.hpp, hhc::kernels::spec; response/model.cpp).
+  const detail::BoundKernel* k_inertia_ = nullptr;
+  const detail::BoundKernel* k_aero_ = nullptr;
+  const detail::BoundKernel* k_struct_ = nullptr;
 };
 
 // Central-difference Jacobians R_y, R_y*, R_y** of the same evaluation (same kernels, same H and
