@@ -6,13 +6,12 @@
 #include <cmath>
 #include <sstream>
 
+#include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 
 namespace hhc::studies::io {
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::vector<double> vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
