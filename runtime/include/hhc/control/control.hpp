@@ -4,4 +4,5 @@
 #include "hhc/control/hhc_input.hpp"
 #include "hhc/control/hhc_loop.hpp"
 #include "hhc/control/identifier.hpp"
+#include "hhc/control/relaxation.hpp"
 #include "hhc/control/synthetic_plant.hpp"
