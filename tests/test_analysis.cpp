@@ -8,13 +8,13 @@
 
 #include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
+#include "hhc/constants.hpp"
 #include "hhc/structure/modes.hpp"
 
 using namespace hhc;
 
 namespace {
 const std::string kSoft = std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml";
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 }  // namespace
 
 // The analysis's case carries the tuned blade (the lag target of section 7.1 moves the lag
