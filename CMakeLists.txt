@@ -46,6 +46,7 @@ endif()
 enable_testing()
 
 include(GNUInstallDirs)  # install destinations used by generated/ and runtime/ (docs/library.md)
+add_subdirectory(common)
 add_subdirectory(generated)
 add_subdirectory(runtime)
 if(HHC_BUILD_DERIVE)

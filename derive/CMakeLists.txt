@@ -8,7 +8,7 @@ target_link_libraries(hhc_derive_lib PUBLIC PkgConfig::GINAC nlohmann_json::nloh
 target_compile_definitions(hhc_derive_lib PUBLIC HHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(hhc-derive ${CMAKE_CURRENT_SOURCE_DIR}/app/hhc_derive.cpp)
-target_link_libraries(hhc-derive PRIVATE hhc_derive_lib CLI11::CLI11 hhc_warnings)
+target_link_libraries(hhc-derive PRIVATE hhc_derive_lib hhc_common CLI11::CLI11 hhc_warnings)
 
 # Regenerate generated/ (not part of the default build: otherwise the staleness check passes vacuously).
 add_custom_target(regenerate

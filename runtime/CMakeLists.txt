@@ -12,13 +12,15 @@ target_link_libraries(hhc_runtime PUBLIC hhc_kernels Eigen3::Eigen nlohmann_json
   PRIVATE $<BUILD_INTERFACE:hhc_warnings>)
 # The source tree's path is for the build tree's tests and benchmarks only, never for an install.
 target_compile_definitions(hhc_runtime PUBLIC $<BUILD_INTERFACE:HHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}">)
+# common/'s header-only bounded file reader (hhc_common/read.hpp): compile-time only, not installed.
+target_include_directories(hhc_runtime PRIVATE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common/include>)
 set_target_properties(hhc_runtime PROPERTIES EXPORT_NAME runtime)
 add_library(hhc::runtime ALIAS hhc_runtime)
 
 file(GLOB HHCSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 if(HHCSIM_SOURCES)
   add_executable(hhcsim ${HHCSIM_SOURCES})
-  target_link_libraries(hhcsim PRIVATE hhc_runtime CLI11::CLI11 hhc_warnings)
+  target_link_libraries(hhcsim PRIVATE hhc_runtime hhc_common CLI11::CLI11 hhc_warnings)
 endif()
 
 # Install (docs/library.md): hhc::runtime and the public headers include/hhc/**; hhc/cli.hpp

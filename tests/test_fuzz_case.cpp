@@ -160,6 +160,11 @@ const Dependency kDependencies[] = {
     {"blade.elastic_axis_chord_fraction", "blade.properties", "cg and ac offsets must stay within the chord"},
     {"blade.root_offset", "blade.properties", "cg and ac offsets within c/l = c/R (1 + e1/l)"},
     {"blade.frequency_targets", "blade.frequency_targets", "kind, tune and root type interact"},
+    // The structure's accepted range (uncoupled fundamentals at most 50 /rev) names the stiffness or
+    // target of the motion; springs, offset, elements and units move those fundamentals.
+    {"blade.root", "blade.properties", "the pitch spring sets the torsion fundamental's cap"},
+    {"discretization.elements", "blade.properties", "the fundamentals are computed with the case's elements"},
+    {"blade.properties", "blade.frequency_targets", "inertia sets the tuned fundamental's cap"},
 };
 
 // Does an error at `ek` name the mutation of `mk`?

@@ -4,6 +4,6 @@
 file(GLOB HHC_VERIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(HHC_VERIFY_SOURCES)
   add_executable(hhc-verify ${HHC_VERIFY_SOURCES})
-  target_link_libraries(hhc-verify PRIVATE hhc_derive_lib hhc_kernels Ceres::ceres CLI11::CLI11
+  target_link_libraries(hhc-verify PRIVATE hhc_derive_lib hhc_common hhc_kernels Ceres::ceres CLI11::CLI11
     nlohmann_json::nlohmann_json hhc_warnings)
 endif()

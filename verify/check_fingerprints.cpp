@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "checks.hpp"
+#include "hhc_common/io.hpp"
 #include "hhc_derive/model.hpp"
 #include "sampling.hpp"
 
@@ -107,11 +108,7 @@ std::vector<Check> check_fingerprints(const Options& o, bool update) {
     // --update rewrites only the kernels whose fingerprints moved (or are missing): an unchanged
     // derivation leaves its file byte-identical, so the diff shows what changed.
     const auto write_now = [&]() {
-      const std::string tmp = file + ".tmp";
-      std::ofstream f(tmp);
-      f << now.dump(2) << "\n";
-      f.close();
-      std::filesystem::rename(tmp, file);
+      hhc::io::write_file_atomically(file, now.dump(2) + "\n");  // checked; throws with the reason
       c = Check{};
       c.name = "fingerprints:" + p.name;
       c.passed = true;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "checks.hpp"
+#include "hhc_common/fault.hpp"
 #include "generated/kernels.hpp"
 #include "sampling.hpp"
 
@@ -24,6 +25,16 @@ class KernelCost final : public ceres::CostFunction {
     std::vector<double> in = base_;
     for (int j = 0; j < k_.n_jac; ++j) in[static_cast<std::size_t>(k_.jac_cols[j])] = p[0][j];
     k_.fn(in.data(), residuals, (jacobians && jacobians[0]) ? jacobians[0] : nullptr);
+    if (jacobians && jacobians[0] && k_.name == std::string(hhc::fault::argument("jacobian"))) {
+      // Test hook (HHC_TEST_FAULT=jacobian:KERNEL): a deliberately wrong derivative, the largest
+      // entry off by a relative 1e-4, which the comparison below must report.
+      double* J = jacobians[0];
+      const int n = k_.n_out * k_.n_jac;
+      int big = 0;
+      for (int i = 1; i < n; ++i)
+        if (std::fabs(J[i]) > std::fabs(J[big])) big = i;
+      J[big] *= 1.0 + 1e-4;
+    }
     for (int i = 0; i < k_.n_out; ++i)
       if (!std::isfinite(residuals[i])) return false;
     return true;

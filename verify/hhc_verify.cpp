@@ -13,6 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "checks.hpp"
+#include "hhc_common/cleanup.hpp"
+#include "hhc_common/io.hpp"
+#include "hhc_common/read.hpp"
 #include "generated/kernels.hpp"
 
 using json = nlohmann::ordered_json;
@@ -58,15 +61,23 @@ int cmd_list(bool as_json) {
 int cmd_eval(const std::string& kernel, const std::string& file) {
   const auto* k = hk::find_kernel(kernel);
   if (!k) return bad_input("unknown kernel '" + kernel + "' (see `hhc-verify list`)");
-  std::ifstream f(file);
-  if (!f) return bad_input("cannot read input file " + file);
+  // A regular file of at most 1 MiB: a folder, FIFO or device is refused without blocking.
+  std::string text;
+  if (const auto expected = hhc::io::read_regular_file(file, hhc::io::kInputLimitBytes, &text))
+    return bad_input("cannot read input file " + file + ": expected " + *expected);
   json in;
   try {
-    in = json::parse(f);
+    in = json::parse(text);
   } catch (const json::parse_error& e) {
     return bad_input(file + ": malformed JSON: " + e.what());
+  } catch (const json::exception& e) {  // e.g. a number that overflows a double (1e400)
+    return bad_input(file + ": JSON that cannot be represented: " + e.what());
   }
-  if (in.is_object() && in.contains("inputs")) in = in["inputs"];
+  if (in.is_object() && in.contains("inputs")) {
+    for (const auto& [key, val] : in.items())
+      if (key != "inputs") return bad_input(file + ": unknown key '" + key + "' beside 'inputs'");
+    in = json(in["inputs"]);
+  }
   if (!in.is_object()) return bad_input(file + ": expected a JSON object of named inputs");
   std::vector<double> x(static_cast<std::size_t>(k->n_in));
   for (int i = 0; i < k->n_in; ++i) {
@@ -74,6 +85,8 @@ int cmd_eval(const std::string& kernel, const std::string& file) {
     if (!in.contains(n)) return bad_input(file + ": missing key '" + n + "' (kernel " + kernel + " needs it)");
     if (!in[n].is_number()) return bad_input(file + ": key '" + n + "': expected a number");
     x[static_cast<std::size_t>(i)] = in[n].get<double>();
+    if (!std::isfinite(x[static_cast<std::size_t>(i)]))
+      return bad_input(file + ": key '" + n + "': expected a finite number");
   }
   for (const auto& [key, val] : in.items()) {
     bool known = false;
@@ -93,6 +106,17 @@ int cmd_eval(const std::string& kernel, const std::string& file) {
       row[k->in_names[k->jac_cols[j]]] = jac[static_cast<std::size_t>(i * k->n_jac + j)];
     r["jacobian"][k->out_names[i]] = row;
   }
+  // An output that is not finite (the inputs are outside the kernel's domain, e.g. a zero radius in
+  // a denominator) would print as null: refused as bad input instead, naming the output.
+  for (int i = 0; i < k->n_out; ++i)
+    if (!std::isfinite(out[static_cast<std::size_t>(i)]))
+      return bad_input(file + ": the inputs are outside kernel " + kernel + "'s domain: output '" + k->out_names[i] +
+                       "' is " + std::to_string(out[static_cast<std::size_t>(i)]));
+  for (int i = 0; i < k->n_out; ++i)
+    for (int j = 0; j < k->n_jac; ++j)
+      if (!std::isfinite(jac[static_cast<std::size_t>(i * k->n_jac + j)]))
+        return bad_input(file + ": the inputs are outside kernel " + kernel + "'s domain: Jacobian entry d " +
+                         k->out_names[i] + " / d " + k->in_names[k->jac_cols[j]] + " is not finite");
   std::cout << r.dump(2) << "\n";
   return 0;
 }
@@ -124,9 +148,19 @@ int report(const std::string& what, const std::vector<hhc::verify::Check>& check
   return all ? 0 : 1;
 }
 
+int run(int argc, char** argv);
+
 }  // namespace
 
+// Every exit path flushes and checks standard output (a full disk is exit 1, never a cut JSON with 0).
 int main(int argc, char** argv) {
+  hhc::io::start();
+  return hhc::io::exit_with(run(argc, argv), "hhc-verify");
+}
+
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"hhc-verify: check the generated kernels and Jacobians against their sources"};
   app.require_subcommand(1);
   bool as_json = false;
@@ -141,7 +175,15 @@ int main(int argc, char** argv) {
     s->add_flag("--json", as_json, "JSON to stdout (keys: checks[] {name, passed, max_relative_error})");
     s->add_option("--samples", opt.samples, "number of seeded random states per kernel")->check(CLI::PositiveNumber);
     s->add_option("--seed", opt.seed, "random seed");
-    s->add_option("--tolerance", opt.tolerance, "override the check's tolerance");
+    s->add_option("--tolerance", opt.tolerance, "override the check's tolerance (a finite number > 0)")
+        ->check(CLI::Validator(
+            [](std::string& in) {
+              double v = 0.0;
+              if (!CLI::detail::lexical_cast(in, v) || !std::isfinite(v) || !(v > 0.0))
+                return "a finite number > 0, got " + in;
+              return std::string();
+            },
+            "FINITE > 0"));
     s->add_option("--kernel", opt.only, "check one kernel only");
   };
   auto* jac = app.add_subcommand("jacobians", "generated Jacobians vs Ceres numerical differentiation");
@@ -172,9 +214,14 @@ int main(int argc, char** argv) {
     if (*ord) return report("ordering", hhc::verify::check_ordering(opt), as_json);
     if (*req) return report("report-equations", hhc::verify::check_report_equations(opt), as_json);
     if (*fpr) return report("fingerprints", hhc::verify::check_fingerprints(opt, update), as_json);
+  } catch (const hhc::io::WriteError& e) {
+    std::cerr << "hhc-verify: error: " << e.what() << "\n";
+    return e.exit_code();
   } catch (const std::exception& e) {
     std::cerr << "hhc-verify: internal error: " << e.what() << "\n";
     return 1;
   }
   return 1;
 }
+
+}  // namespace

@@ -7,15 +7,21 @@
 // Exit codes: 0 success (or generated/ up to date with --check); 1 generated/ is stale (--check)
 // or an internal error; 2 bad input (unwritable output directory, missing templates).
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <optional>
+#include <signal.h>
 #include <unistd.h>
 
+#include "hhc_common/cleanup.hpp"
+#include "hhc_common/fault.hpp"
+#include "hhc_common/io.hpp"
 #include "hhc_derive/emit.hpp"
 #include "hhc_derive/model.hpp"
 #include "hhc_derive/ordering.hpp"
@@ -41,37 +47,102 @@ int bad_input(const std::string& msg) {
   return 2;
 }
 
-// Write all files into dir atomically per file; returns an error message or "".
-std::string write_all(const fs::path& dir, const std::map<std::string, std::string>& files) {
+// Lines of a text (the last one without its newline, if any).
+std::vector<std::string> lines_of(const std::string& s) {
+  std::vector<std::string> v;
+  std::size_t a = 0;
+  while (a < s.size()) {
+    const std::size_t b = s.find('\n', a);
+    v.push_back(s.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  return v;
+}
+
+// The difference of one stale file, done in-process (no `diff` child, no shell): the lines between
+// the common first and last lines, as one unified hunk, at most `limit` lines of each side.
+void print_difference(const std::string& name, const std::string& old_text, const std::string& new_text,
+                      std::ostream& os, std::size_t limit = 40) {
+  const auto a = lines_of(old_text), b = lines_of(new_text);
+  std::size_t p = 0;
+  while (p < a.size() && p < b.size() && a[p] == b[p]) ++p;
+  std::size_t s = 0;
+  while (s < a.size() - p && s < b.size() - p && a[a.size() - 1 - s] == b[b.size() - 1 - s]) ++s;
+  const std::size_t na = a.size() - p - s, nb = b.size() - p - s;
+  os << "--- " << name << " (committed)\n+++ " << name << " (regenerated)\n";
+  os << "@@ -" << p + 1 << "," << na << " +" << p + 1 << "," << nb << " @@\n";
+  for (std::size_t i = 0; i < na && i < limit; ++i) os << "-" << a[p + i] << "\n";
+  if (na > limit) os << "  ... " << na - limit << " more removed lines\n";
+  for (std::size_t i = 0; i < nb && i < limit; ++i) os << "+" << b[p + i] << "\n";
+  if (nb > limit) os << "  ... " << nb - limit << " more added lines\n";
+}
+
+// A temporary file of an hhc-derive (or hhcsim) that is no longer running: left by a crash or kill -9.
+bool orphan_temporary(const std::string& name) {
+  long pid = 0;
+  if (!hhc::io::is_temporary_name(name, &pid)) return false;
+  return pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
+}
+
+// Write all files into dir: every file to a temporary name first (each write checked), then all
+// renamed; a failure or a signal before the renames removes the temporary files and leaves dir as it
+// was. Returns an error (with the system's reason and whether it is the user's path) or nullopt.
+std::optional<hhc::io::WriteError> write_all(const fs::path& dir, const std::map<std::string, std::string>& files) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) return "cannot create output directory " + dir.string();
-  if (access(dir.c_str(), W_OK) != 0) return "output directory " + dir.string() + " is not writable";
+  if (ec) return hhc::io::WriteError("cannot create output directory " + hhc::io::describe(dir.string(), ec.value()),
+                                     ec.value(), true);
+  if (!fs::is_directory(dir)) return hhc::io::WriteError("output directory " + dir.string() + " is not a directory",
+                                                         ENOTDIR, true);
+  if (access(dir.c_str(), W_OK) != 0)
+    return hhc::io::WriteError("output directory " + hhc::io::describe(dir.string(), errno) + " (not writable)",
+                               errno, true);
   const std::string suffix = ".tmp." + std::to_string(getpid());
+  std::vector<hhc::cleanup::Guard> guards;
   std::vector<fs::path> written;
   for (const auto& [name, bytes] : files) {
     const fs::path tmp = dir / (name + suffix);
-    std::ofstream f(tmp, std::ios::binary);
-    f << bytes;
-    f.close();
-    if (!f) {
+    try {
+      guards.emplace_back(hhc::io::write_new_file(tmp.string(), bytes));
+    } catch (const hhc::io::WriteError& e) {
       for (const auto& w : written) fs::remove(w, ec);
-      fs::remove(tmp, ec);
-      return "cannot write " + tmp.string();
+      return hhc::io::WriteError(std::string(e.what()) + " (output directory left unchanged)", e.error_number(),
+                                 e.user_path());
     }
     written.push_back(tmp);
+    hhc::fault::point("regenerate");
   }
-  for (const auto& [name, bytes] : files) fs::rename(dir / (name + suffix), dir / name);
-  // Remove generator-owned files that the model no longer produces.
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && generator_owned(e.path()) && !files.count(e.path().filename().string()))
+  for (const auto& [name, bytes] : files) {
+    fs::rename(dir / (name + suffix), dir / name, ec);
+    if (ec) {
+      for (const auto& w : written) fs::remove(w, ec);
+      return hhc::io::WriteError("cannot rename into " + hhc::io::describe((dir / name).string(), ec.value()),
+                                 ec.value(), hhc::io::is_path_error(ec.value()));
+    }
+  }
+  // Remove generator-owned files that the model no longer produces, and orphan temporary files.
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string fname = e.path().filename().string();
+    if (e.is_regular_file() && ((generator_owned(e.path()) && !files.count(fname)) || orphan_temporary(fname)))
       fs::remove(e.path(), ec);
-  return "";
+  }
+  return std::nullopt;
 }
+
+int run(int argc, char** argv);
 
 }  // namespace
 
+// Every exit path flushes and checks standard output (--help goes there).
 int main(int argc, char** argv) {
+  hhc::io::start();
+  return hhc::io::exit_with(run(argc, argv), "hhc-derive");
+}
+
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"hhc-derive: derive the blade kinematics and loads and emit C++ kernels with analytic Jacobians"};
   std::string out = std::string(HHC_SOURCE_DIR) + "/generated";
   std::string templates = std::string(HHC_SOURCE_DIR) + "/templates";
@@ -122,19 +193,24 @@ int main(int argc, char** argv) {
       if (!fs::exists(p) || read_file(p) != bytes) stale.insert(name);
     }
     if (fs::is_directory(out))
-      for (const auto& e : fs::directory_iterator(out))
-        if (e.is_regular_file() && generator_owned(e.path()) && !files.count(e.path().filename().string()))
-          stale.insert(e.path().filename().string() + " (no longer generated)");
+      for (const auto& e : fs::directory_iterator(out)) {
+        const std::string fname = e.path().filename().string();
+        if (!e.is_regular_file()) continue;
+        if (hhc::io::is_temporary_name(fname))
+          stale.insert(fname + " (temporary file left by an interrupted run)");
+        else if (generator_owned(e.path()) && !files.count(fname))
+          stale.insert(fname + " (no longer generated)");
+      }
     if (stale.empty()) {
       std::cerr << "hhc-derive --check: " << out << " is up to date (" << files.size() << " files)\n";
       return 0;
     }
-    char tmpl[] = "/tmp/hhc-derive-check-XXXXXX";
-    const char* tmp = mkdtemp(tmpl);
-    if (tmp && write_all(tmp, files).empty()) {
-      const std::string cmd = "diff -ru '" + out + "' '" + std::string(tmp) + "' 1>&2";
-      [[maybe_unused]] int rc = std::system(cmd.c_str());
-      fs::remove_all(tmp);
+    for (const auto& [name, bytes] : files) {
+      const fs::path p = fs::path(out) / name;
+      if (!fs::exists(p))
+        std::cerr << "only in the regenerated output: " << name << "\n";
+      else if (stale.count(name))
+        print_difference((fs::path(out) / name).string(), read_file(p), bytes, std::cerr);
     }
     std::cerr << "hhc-derive --check: generated/ is STALE (" << stale.size() << " files differ:";
     for (const auto& s : stale) std::cerr << " " << s;
@@ -142,8 +218,12 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  const std::string err = write_all(out, files);
-  if (!err.empty()) return bad_input(err);
+  if (const auto err = write_all(out, files)) {
+    std::cerr << "hhc-derive: error: " << err->what() << "\n";
+    return err->exit_code();
+  }
   std::cerr << "hhc-derive: wrote " << files.size() << " files to " << out << "\n";
   return 0;
 }
+
+}  // namespace

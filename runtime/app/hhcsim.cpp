@@ -9,8 +9,21 @@
 
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
+#include "hhc_common/cleanup.hpp"
+#include "hhc_common/io.hpp"
 
+namespace {
+int run(int argc, char** argv);
+}
+
+// Every exit path flushes and checks standard output (a full disk is exit 1, never a cut JSON with 0).
 int main(int argc, char** argv) {
+  hhc::io::start();
+  return hhc::io::exit_with(run(argc, argv), "hhcsim");
+}
+
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{"hhcsim: aeroelastic simulation of helicopter rotors with higher harmonic control"};
   app.require_subcommand(1);
   hhc::cli::Action action;
@@ -54,8 +67,12 @@ int main(int argc, char** argv) {
   } catch (const hhc::InputError& e) {
     std::cerr << "hhcsim: error: " << e.what() << "\n";
     return 2;
+  } catch (const hhc::io::WriteError& e) {
+    std::cerr << "hhcsim: error: " << e.what() << "\n";
+    return e.exit_code();
   } catch (const std::exception& e) {
     std::cerr << "hhcsim: error: " << e.what() << "\n";
     return 1;
   }
 }
+}  // namespace

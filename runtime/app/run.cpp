@@ -18,9 +18,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -40,6 +37,9 @@
 #include "hhc/structure/modes.hpp"
 #include "hhc/trim/flap_trim.hpp"
 #include "hhc/trim/full_trim.hpp"
+#include "hhc_common/fault.hpp"
+#include "hhc_common/process.hpp"
+#include "output_folder.hpp"
 
 namespace hhc::cli {
 
@@ -526,19 +526,13 @@ std::string find_plot_script() {
   return {};
 }
 
-// Runs /usr/bin/python3 SCRIPT DIR (no shell); returns its exit status, -1 if it could not run.
+// Runs /usr/bin/python3 SCRIPT DIR (no shell: an argument vector; common/process.hpp: own process
+// group, terminated with us); returns its exit status, -1 if it could not run.
 int run_python(const std::string& script, const std::string& dir) {
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    ::dup2(STDERR_FILENO, STDOUT_FILENO);  // stdout is the summary table
-    const char* argv[] = {"/usr/bin/python3", script.c_str(), dir.c_str(), nullptr};
-    ::execv(argv[0], const_cast<char* const*>(argv));
-    ::_exit(127);
-  }
-  int status = 0;
-  if (::waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  hhc::process::Options po;
+  po.stdout_to_stderr = true;  // stdout is the summary table
+  po.fault_point = "plot";
+  return hhc::process::run({"/usr/bin/python3", script, dir}, po);
 }
 
 json make_figures(const RunOptions& o, Progress& progress) {
@@ -579,10 +573,9 @@ int run_studies(const RunOptions& o) {
   Case c = load_case(o.case_file);
   std::vector<std::string> notes;
   const Blade blade = structure::apply_frequency_targets(c, &notes);
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec || !fs::is_directory(o.out)) throw InputError(o.out, "--out", "a folder that can be created and written");
-  const auto file = [&](const std::string& name) { return (fs::path(o.out) / name).string(); };
+  // A new or empty folder, or one a previous `hhcsim run` wrote (its files removed first; manifest.json).
+  OutputFolder folder(o.out, "hhcsim run", "--out");
+  const auto file = [&](const std::string& name) { return folder.file(name); };
 
   const double hhc_mu = o.hhc_mu;
   const std::vector<double> mus = o.quick ? std::vector<double>{hhc_mu} : o.mu;
@@ -609,6 +602,7 @@ int run_studies(const RunOptions& o) {
   write_file_atomically(file("modes.csv"), modes_csv);
   summary["studies"]["modes"] = {{"converged", true}, {"files", {"modes.json", "modes.csv"}}};
   progress.done(true);
+  hhc::fault::point("study");  // tests: a signal after the first result files are written
 
   // 2. Trim: full trim per aerodynamic model, flap trim.
   std::vector<TrimRow> trims;
@@ -709,10 +703,12 @@ int run_studies(const RunOptions& o) {
   }
 
   // 5. Figures.
+  folder.record({"trim.png", "stability.png", "hubloads.png", "phase.png", "linearity.png", "loops.png"});
   summary["figures"] = make_figures(o, progress);
   summary["converged"] = all_converged;
   summary["wall_s"] = seconds_since(t_start);
   write_file_atomically(file("summary.json"), summary.dump(2) + "\n");
+  folder.finish();
 
   // Summary table.
   std::cout << fmt::format("hhcsim run {} -> {}{}\n", o.case_file, o.out, o.quick ? " (quick: mu 0.3, quasisteady)" : "");

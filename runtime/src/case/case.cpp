@@ -6,10 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 
+#include "hhc_common/read.hpp"
 #include "reader.hpp"
 #include "units.hpp"
 
@@ -408,14 +407,12 @@ Case parse_case(const std::string& text, const std::string& file) {
 }
 
 Case load_case(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "(file)", "a case file, not a folder");
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "(file)", "a readable case file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, "(file)", "a readable case file (read error)");
-  return parse_case(ss.str(), path);
+  // A regular file of at most 1 MiB (docs/cases.md, "Limits"): a FIFO, a device or an endless
+  // source is refused (exit 2) instead of blocking or growing memory.
+  std::string text;
+  if (const auto expected = io::read_regular_file(path, io::kInputLimitBytes, &text))
+    throw InputError(path, "(file)", "a case file: " + *expected);
+  return parse_case(text, path);
 }
 
 }  // namespace hhc

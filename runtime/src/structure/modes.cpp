@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace hhc::structure {
@@ -58,6 +59,63 @@ Eigen::MatrixXd ModeSet::element_transformation(int e) const {
   return Q;
 }
 
+namespace {
+
+// The lowest eigenpairs of K x = lambda M x (M positive definite, K positive semidefinite for a blade
+// in the accepted range), solved as the shifted inverse problem M x = mu (K + s M) x with
+// lambda = 1/mu - s and s = 1 (1/rev^2). The direct problem loses the low eigenvalues when K holds
+// stiff directions (a symmetric solver's absolute error is eps times the largest eigenvalue: with a
+// torsion stiffness of 1e10 the lag mode came out at -0.74/rev); the inverse problem's largest mu are
+// the low modes, accurate to eps relative (docs/structure.md, "Accuracy of the eigenproblem").
+struct Eigenpairs {
+  Eigen::VectorXd lambda;  // ascending
+  Eigen::MatrixXd vectors;
+};
+
+constexpr double kShift = 1.0;
+// Residual bound ||K x - lambda M x|| / ((|lambda| + s) ||M x||) of an accepted eigenpair: an
+// eigenvalue wrong by a relative d leaves a residual of about d, while round-off in forming K x is
+// eps times the stiffness ratio of the blade (below 1e-8 inside the 50 /rev cap). 1e-6 rejects a
+// frequency wrong beyond the sixth digit and accepts every blade of the accepted range
+// (tests/test_structure_range.cpp sweeps it).
+constexpr double kResidualBound = 1e-6;
+// An eigenvalue below -1e-9 /rev^2 is negative beyond round-off (the clamped articulated lag of a
+// zero-offset hinge is 0 to about 1e-14): a blade of positive mass and stiffness has none.
+constexpr double kNegativeBound = -1e-9;
+
+Eigenpairs lowest_eigenpairs(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M, int count, const char* what) {
+  const Eigen::MatrixXd B = K + kShift * M;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(M, B);
+  if (solver.info() != Eigen::Success) {
+    throw std::runtime_error(fmt::format("{}: the structural eigenproblem failed (K + M is not positive definite: "
+                                         "the blade is statically unstable or its matrices are not finite)", what));
+  }
+  const int n = static_cast<int>(K.rows());
+  Eigenpairs e;
+  e.lambda.resize(count);
+  e.vectors.resize(n, count);
+  for (int j = 0; j < count; ++j) {
+    const double mu = solver.eigenvalues()(n - 1 - j);
+    const Eigen::VectorXd x = solver.eigenvectors().col(n - 1 - j);
+    double lam = mu > 0.0 ? 1.0 / mu - kShift : -std::numeric_limits<double>::infinity();
+    const Eigen::VectorXd Mx = M * x;
+    const double residual = (K * x - lam * Mx).norm() / ((std::abs(lam) + kShift) * Mx.norm());
+    if (!(residual <= kResidualBound) || !(lam >= kNegativeBound)) {
+      throw std::runtime_error(fmt::format(
+          "{}: structural eigenpair {} rejected: eigenvalue {:.6g} /rev^2, relative residual {:.3g} (bound {:g}); {}",
+          what, j + 1, lam, residual, kResidualBound,
+          lam < kNegativeBound ? "a negative eigenvalue of a positive definite system: the eigenproblem was lost"
+                               : "the eigenproblem lost accuracy (stiffnesses outside the accepted range, docs/cases.md)"));
+    }
+    if (lam < 0.0) lam = 0.0;  // round-off of a zero eigenvalue (an unrestrained articulated lag)
+    e.lambda(j) = lam;
+    e.vectors.col(j) = x;
+  }
+  return e;
+}
+
+}  // namespace
+
 ModeSet compute_modes(const Blade& blade, int elements, int count, double collective) {
   FiniteElementModel model(blade, elements, collective);
   const Eigen::MatrixXd M = model.reduce(model.mass());
@@ -66,8 +124,7 @@ ModeSet compute_modes(const Blade& blade, int elements, int count, double collec
   if (count > nfree) {
     throw std::invalid_argument(fmt::format("{} modes requested, only {} free degrees of freedom", count, nfree));
   }
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(K, M);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("generalized eigenproblem failed");
+  const Eigenpairs solver = lowest_eigenpairs(K, M, count, "coupled modes");
   const auto& free = model.free_dofs();
   const int n = model.total_dofs();
   const int tip = 5 * elements;  // node E: v, v_x, w, w_x, phi at 5E..5E+4
@@ -75,10 +132,10 @@ ModeSet compute_modes(const Blade& blade, int elements, int count, double collec
   for (int j = 0; j < count; ++j) {
     Mode md;
     md.index = j + 1;
-    md.eigenvalue = solver.eigenvalues()(j);
-    md.frequency_per_rev = md.eigenvalue >= 0.0 ? std::sqrt(md.eigenvalue) : -std::sqrt(-md.eigenvalue);
+    md.eigenvalue = solver.lambda(j);
+    md.frequency_per_rev = std::sqrt(md.eigenvalue);  // checked: not negative
     Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
-    for (int k = 0; k < nfree; ++k) q(free[static_cast<std::size_t>(k)]) = solver.eigenvectors()(k, j);
+    for (int k = 0; k < nfree; ++k) q(free[static_cast<std::size_t>(k)]) = solver.vectors(k, j);
     // Section 3.1: divide by the maximum tip displacement in flap, lag or torsion.
     const double tips[3] = {q(tip), q(tip + 2), q(tip + 4)};
     int big = 0;
@@ -116,9 +173,7 @@ double uncoupled_fundamental(const Blade& blade, int elements, Motion motion) {
       M(i, j) = model.mass()(sel[i], sel[j]);
       K(i, j) = model.stiffness()(sel[i], sel[j]);
     }
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(K, M, Eigen::EigenvaluesOnly);
-  const double lam = solver.eigenvalues()(0);
-  return lam >= 0.0 ? std::sqrt(lam) : -std::sqrt(-lam);
+  return std::sqrt(lowest_eigenpairs(K, M, 1, "uncoupled fundamental").lambda(0));
 }
 
 UncoupledFundamentals uncoupled_fundamentals(const Blade& blade, int elements) {
@@ -185,6 +240,25 @@ double solve_target(Blade& b, int elements, Motion m, const FrequencyTarget& t, 
 
 }  // namespace
 
+void check_accepted_range(const Case& c, const Blade& blade) {
+  const UncoupledFundamentals u = uncoupled_fundamentals(blade, c.discretization.elements);
+  const struct {
+    double f;
+    const std::optional<FrequencyTarget>& t;
+    const char* name;
+  } items[3] = {{u.lag, c.targets.lag, "lag"}, {u.flap, c.targets.flap, "flap"}, {u.torsion, c.targets.torsion, "torsion"}};
+  for (const auto& it : items) {
+    if (it.f <= kMaxUncoupledFundamental) continue;
+    const std::string key = it.t ? std::string("blade.frequency_targets.") + it.name
+                                 : std::string("blade.properties.") + it.name + "_stiffness";
+    throw InputError(c.file, key,
+                     fmt::format("a blade whose uncoupled rotating {} fundamental is at most {:g} /rev (docs/cases.md, "
+                                 "\"Limits\": stiffer is rigid for the response and makes the eigenproblem and the "
+                                 "periodic integration stiff); this one gives {:.6g} /rev",
+                                 it.name, kMaxUncoupledFundamental, it.f));
+  }
+}
+
 Blade apply_frequency_targets(const Case& c, std::vector<std::string>* notes) {
   Blade b = c.blade;
   if (c.targets.tuned_at_root_offset) b.root_offset = *c.targets.tuned_at_root_offset;
@@ -212,6 +286,7 @@ Blade apply_frequency_targets(const Case& c, std::vector<std::string>* notes) {
   out.root.lag_hinge.spring = b.root.lag_hinge.spring;
   out.root.flap_hinge.spring = b.root.flap_hinge.spring;
   out.root.pitch_spring = b.root.pitch_spring;
+  check_accepted_range(c, out);
   return out;
 }
 

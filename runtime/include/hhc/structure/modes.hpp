@@ -67,6 +67,13 @@ double uncoupled_fundamental(const Blade& blade, int elements, Motion motion);
 // Solve the case's frequency targets for the stiffness or spring each one adjusts
 // (uncoupled fundamentals at the case's element count). Throws InputError if a target
 // cannot be reached. Returns the tuned blade; writes what was solved into `notes`.
+// (The tuned blade is then checked with check_accepted_range.)
 Blade apply_frequency_targets(const Case& c, std::vector<std::string>* notes = nullptr);
+
+// The accepted range of the structure (docs/cases.md, "Limits"): every uncoupled rotating
+// fundamental at most kMaxUncoupledFundamental /rev. Throws InputError naming the target or the
+// stiffness of the first motion above it.
+constexpr double kMaxUncoupledFundamental = 50.0;
+void check_accepted_range(const Case& c, const Blade& blade);
 
 }  // namespace hhc::structure
