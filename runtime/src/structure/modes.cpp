@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <stdexcept>
 
 namespace hhc::structure {
@@ -62,11 +63,11 @@ Eigen::MatrixXd ModeSet::element_transformation(int e) const {
 namespace {
 
 // The lowest eigenpairs of K x = lambda M x (M positive definite, K positive semidefinite for a blade
-// in the accepted range), solved as the shifted inverse problem M x = mu (K + s M) x with
-// lambda = 1/mu - s and s = 1 (1/rev^2). The direct problem loses the low eigenvalues when K holds
-// stiff directions (a symmetric solver's absolute error is eps times the largest eigenvalue: with a
-// torsion stiffness of 1e10 the lag mode came out at -0.74/rev); the inverse problem's largest mu are
-// the low modes, accurate to eps relative (docs/structure.md, "Accuracy of the eigenproblem").
+// in the accepted range). The direct problem loses the low eigenvalues when K holds stiff directions
+// (a symmetric solver's absolute error is eps times the largest eigenvalue: with a torsion stiffness
+// of 1e10 the lag mode came out at -0.74/rev). The shifted inverse problem M x = mu (K + s M) x,
+// lambda = 1/mu - s, s = 1 (1/rev^2), has the low modes as its largest mu, accurate to eps relative
+// (docs/structure.md, "Accuracy of the eigenproblem").
 struct Eigenpairs {
   Eigen::VectorXd lambda;  // ascending
   Eigen::MatrixXd vectors;
@@ -83,35 +84,58 @@ constexpr double kResidualBound = 1e-6;
 // zero-offset hinge is 0 to about 1e-14): a blade of positive mass and stiffness has none.
 constexpr double kNegativeBound = -1e-9;
 
+// The residual check of eigenpair (lam, x); "" if accepted, else why not.
+std::string rejected(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M, double lam, const Eigen::VectorXd& x) {
+  const Eigen::VectorXd Mx = M * x;
+  const double residual = (K * x - lam * Mx).norm() / ((std::abs(lam) + kShift) * Mx.norm());
+  if (residual <= kResidualBound && lam >= kNegativeBound) return "";
+  return fmt::format("eigenvalue {:.6g} /rev^2, relative residual {:.3g} (bound {:g}){}", lam, residual, kResidualBound,
+                     lam < kNegativeBound ? ": a negative eigenvalue of a positive definite system" : "");
+}
+
+// Direct solve K x = lambda M x first (the results of the cases are those of this solve); if any of
+// the `count` lowest pairs fails the residual check, the shifted inverse problem (accurate for the
+// low modes whatever the stiff directions); if that fails too, an error: never a wrong frequency.
 Eigenpairs lowest_eigenpairs(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M, int count, const char* what) {
-  const Eigen::MatrixXd B = K + kShift * M;
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(M, B);
-  if (solver.info() != Eigen::Success) {
-    throw std::runtime_error(fmt::format("{}: the structural eigenproblem failed (K + M is not positive definite: "
-                                         "the blade is statically unstable or its matrices are not finite)", what));
-  }
   const int n = static_cast<int>(K.rows());
   Eigenpairs e;
   e.lambda.resize(count);
   e.vectors.resize(n, count);
-  for (int j = 0; j < count; ++j) {
-    const double mu = solver.eigenvalues()(n - 1 - j);
-    const Eigen::VectorXd x = solver.eigenvectors().col(n - 1 - j);
-    double lam = mu > 0.0 ? 1.0 / mu - kShift : -std::numeric_limits<double>::infinity();
-    const Eigen::VectorXd Mx = M * x;
-    const double residual = (K * x - lam * Mx).norm() / ((std::abs(lam) + kShift) * Mx.norm());
-    if (!(residual <= kResidualBound) || !(lam >= kNegativeBound)) {
-      throw std::runtime_error(fmt::format(
-          "{}: structural eigenpair {} rejected: eigenvalue {:.6g} /rev^2, relative residual {:.3g} (bound {:g}); {}",
-          what, j + 1, lam, residual, kResidualBound,
-          lam < kNegativeBound ? "a negative eigenvalue of a positive definite system: the eigenproblem was lost"
-                               : "the eigenproblem lost accuracy (stiffnesses outside the accepted range, docs/cases.md)"));
+  std::string why;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool inverse = attempt == 1;
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver;
+    if (inverse) {
+      const Eigen::MatrixXd B = K + kShift * M;
+      solver.compute(M, B);
+    } else {
+      solver.compute(K, M);
     }
-    if (lam < 0.0) lam = 0.0;  // round-off of a zero eigenvalue (an unrestrained articulated lag)
-    e.lambda(j) = lam;
-    e.vectors.col(j) = x;
+    if (solver.info() != Eigen::Success) {
+      why = inverse ? "K + M is not positive definite (the blade is statically unstable or its matrices are not finite)"
+                    : "the direct solve failed";
+      continue;
+    }
+    why.clear();
+    for (int j = 0; j < count && why.empty(); ++j) {
+      const int col = inverse ? n - 1 - j : j;
+      const double mu = solver.eigenvalues()(col);
+      double lam = inverse ? (mu > 0.0 ? 1.0 / mu - kShift : -std::numeric_limits<double>::infinity()) : mu;
+      const Eigen::VectorXd x = solver.eigenvectors().col(col);
+      const std::string r = rejected(K, M, lam, x);
+      if (!r.empty()) {
+        why = fmt::format("pair {}: {}", j + 1, r);
+        break;
+      }
+      if (lam < 0.0) lam = 0.0;  // round-off of a zero eigenvalue (an unrestrained articulated lag)
+      e.lambda(j) = lam;
+      e.vectors.col(j) = x;
+    }
+    if (why.empty()) return e;
   }
-  return e;
+  throw std::runtime_error(fmt::format("{}: the structural eigenproblem was lost ({}); the stiffnesses are outside the "
+                                       "accepted range (docs/cases.md, \"Limits\")",
+                                       what, why));
 }
 
 }  // namespace
