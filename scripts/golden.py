@@ -85,7 +85,9 @@ def run_commands(case, bindir, workdir):
     out["run_quick.stdout"] = untimed(p.stdout.replace(rundir.encode(), b"OUT"))
     if os.path.isdir(rundir):
         for fn in sorted(os.listdir(rundir)):
-            if fn.endswith((".json", ".csv")):
+            # manifest.json lists the files the run wrote (not a result; its content is checked by
+            # ctest reliability_run_folder_cannot_mix), so the golden set keeps the results only.
+            if fn.endswith((".json", ".csv")) and fn != "manifest.json":
                 with open(os.path.join(rundir, fn), "rb") as fh:
                     out[f"run_quick/{fn}"] = untimed(fh.read())
     out["exit_codes.json"] = (json.dumps(exits, indent=1, sort_keys=True) + "\n").encode()
