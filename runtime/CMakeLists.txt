@@ -86,6 +86,9 @@ endforeach()
 target_link_libraries(hhc_runtime INTERFACE nlohmann_json::nlohmann_json)
 # The source tree's path is for the build tree's tests and benchmarks only, never for an install.
 target_compile_definitions(hhc_runtime INTERFACE $<BUILD_INTERFACE:HHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}">)
+# common/'s header-only bounded file reader (hhc_common/read.hpp) for the case reader: compile-time only,
+# not installed.
+target_include_directories(hhc_case PRIVATE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common/include>)
 set_target_properties(hhc_runtime PROPERTIES EXPORT_NAME runtime)
 add_library(hhc::runtime ALIAS hhc_runtime)
 
@@ -93,7 +96,7 @@ add_library(hhc::runtime ALIAS hhc_runtime)
 file(GLOB HHCSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 if(HHCSIM_SOURCES)
   add_executable(hhcsim ${HHCSIM_SOURCES})
-  target_link_libraries(hhcsim PRIVATE hhc_runtime fmt::fmt CLI11::CLI11 hhc_warnings)
+  target_link_libraries(hhcsim PRIVATE hhc_runtime hhc_common fmt::fmt CLI11::CLI11 hhc_warnings)
   # The plotter of `hhcsim run`, started by argument vector from a path the build knows: the source
   # tree's script (build tree) or its installed copy; no search relative to the executable.
   target_compile_definitions(hhcsim PRIVATE HHC_PLOT_RUN_SOURCE="${PROJECT_SOURCE_DIR}/scripts/plot_run.py"

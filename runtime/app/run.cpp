@@ -11,9 +11,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -25,6 +22,9 @@
 #include "hhc/cli.hpp"
 #include "hhc/studies/io.hpp"
 #include "hhc/studies/studies.hpp"
+#include "hhc_common/fault.hpp"
+#include "hhc_common/process.hpp"
+#include "output_folder.hpp"
 
 namespace hhc::cli {
 
@@ -77,20 +77,13 @@ std::string plot_script() {
   return {};
 }
 
-// Runs /usr/bin/python3 SCRIPT DIR (an argument vector, no shell); returns its exit status, -1 if it
-// could not run.
+// Runs /usr/bin/python3 SCRIPT DIR (no shell: an argument vector; common/process.hpp: own process
+// group, terminated with us); returns its exit status, -1 if it could not run.
 int run_python(const std::string& script, const std::string& dir) {
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    ::dup2(STDERR_FILENO, STDOUT_FILENO);  // stdout is the summary table
-    const char* argv[] = {"/usr/bin/python3", script.c_str(), dir.c_str(), nullptr};
-    ::execv(argv[0], const_cast<char* const*>(argv));
-    ::_exit(127);
-  }
-  int status = 0;
-  if (::waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  hhc::process::Options po;
+  po.stdout_to_stderr = true;  // stdout is the summary table
+  po.fault_point = "plot";
+  return hhc::process::run({"/usr/bin/python3", script, dir}, po);
 }
 
 json make_figures(const RunOptions& o, Progress& progress) {
@@ -127,10 +120,9 @@ int run_studies(const RunOptions& o) {
   const auto t_start = Clock::now();
   // Bad input first (exit 2, nothing written): the case and its frequency targets.
   const analysis::RotorAnalysis rotor(load_case(o.case_file));
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec || !fs::is_directory(o.out)) throw InputError(o.out, "--out", "a folder that can be created and written");
-  const auto file = [&](const std::string& name) { return (fs::path(o.out) / name).string(); };
+  // A new or empty folder, or one a previous `hhcsim run` wrote (its files removed first; manifest.json).
+  OutputFolder folder(o.out, "hhcsim run", "--out");
+  const auto file = [&](const std::string& name) { return folder.file(name); };
 
   Progress progress(o.plan.steps() + 1);  // + the figures
   const studies::RunResult r = studies::run_studies(rotor, o.plan, progress.callbacks());
@@ -138,6 +130,7 @@ int run_studies(const RunOptions& o) {
   namespace io = studies::io;
   write_file_atomically(file("modes.json"), io::modes_json(o.case_file, rotor, *r.modes).dump(2) + "\n");
   write_file_atomically(file("modes.csv"), io::modes_csv(*r.modes));
+  hhc::fault::point("study");  // tests: a signal after the first result files are written
   write_file_atomically(file("trim.csv"), io::trim_csv(r.trims));
   write_file_atomically(file("response.csv"), io::response_csv(r.responses, rotor.rotor_case().discretization.modes));
   write_file_atomically(file("floquet.csv"), io::floquet_csv(r.responses));
@@ -150,11 +143,13 @@ int run_studies(const RunOptions& o) {
   write_file_atomically(file("loops.csv"), io::loops_csv(r.open_loop));
 
   json summary = io::summary_json(o.case_file, r);
+  folder.record({"trim.png", "stability.png", "hubloads.png", "phase.png", "linearity.png", "loops.png"});
   summary["figures"] = make_figures(o, progress);
   const bool all_converged = r.converged();
   summary["converged"] = all_converged;
   summary["wall_s"] = seconds_since(t_start);
   write_file_atomically(file("summary.json"), summary.dump(2) + "\n");
+  folder.finish();
 
   std::cout << io::summary_table(o.case_file, o.out, rotor, r);
   std::cout << fmt::format("\nfigures: {}\nconverged: {}   ({:.1f} s; summary.json)\n",
