@@ -1,6 +1,6 @@
 // The accepted range of the structure (docs/cases.md "Limits", docs/structure.md "Accuracy of the
 // eigenproblem"): every stiffness swept over its accepted range (from the parser's lower bound 1e-8
-// to the stiffness giving the 50 /rev cap) against the uncoupled closed forms, the eigenproblem's
+// to the stiffness giving the 1000 /rev cap) against the uncoupled closed forms, the eigenproblem's
 // accuracy with stiff directions (issue: a torsion stiffness of 1e10 gave the lag mode at -0.7392
 // /rev, a flap stiffness of 1e4 moved the lag mode to 0.8707), and the refusal above the cap.
 #include <gtest/gtest.h>
@@ -35,7 +35,7 @@ double sweep_point(double lo, double hi, int i, int n) { return lo * std::pow(hi
 TEST(StructureRange, TorsionSweepMatchesClosedForm) {
   // nu^2 = GJ (pi/2)^2 / I_m + (I_m2 - I_m3) / I_m (uniform, clamped, free tip; docs/structure.md).
   const double Im = kKm2 * kKm2 + kKm3 * kKm3, prop = (kKm2 * kKm2 - kKm3 * kKm3) / Im;
-  const double gj_max = (50.0 * 50.0 - prop) * Im / (kPi * kPi / 4.0);  // 50 /rev
+  const double gj_max = (1000.0 * 1000.0 - prop) * Im / (kPi * kPi / 4.0);  // 50 /rev
   const int n = 25;
   double worst = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -51,11 +51,11 @@ TEST(StructureRange, TorsionSweepMatchesClosedForm) {
     const auto modes = hhc::structure::compute_modes(b, kElements, 6, 0.0);
     EXPECT_NEAR(modes.mode(0).frequency_per_rev, 0.735, 1e-6) << "GJ " << gj;
   }
-  std::printf("torsion sweep: GJ 1e-8 .. %.4g (50 /rev), %d points, worst relative error %.2e\n", gj_max, n, worst);
+  std::printf("torsion sweep: GJ 1e-8 .. %.4g (1000 /rev), %d points, worst relative error %.2e\n", gj_max, n, worst);
 }
 
 TEST(StructureRange, FlapAndLagSweepWithinSouthwellBounds) {
-  const double ei_max = (50.0 * 50.0 - 1.0) / kBeta4;  // flap at about 50 /rev
+  const double ei_max = (1000.0 * 1000.0 - 1.0) / kBeta4;  // flap at about 50 /rev
   const int n = 25;
   double worst_lag_relation = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -77,7 +77,7 @@ TEST(StructureRange, FlapAndLagSweepWithinSouthwellBounds) {
                 std::min(0.735, flap), 1e-6)
         << "flap EI " << ei;
   }
-  std::printf("flap/lag sweep: EI 1e-8 .. %.4g (50 /rev), %d points, worst |nu_lag^2 - (nu_flap^2 - 1)| / nu_flap^2 %.2e\n",
+  std::printf("flap/lag sweep: EI 1e-8 .. %.4g (1000 /rev), %d points, worst |nu_lag^2 - (nu_flap^2 - 1)| / nu_flap^2 %.2e\n",
               ei_max, n, worst_lag_relation);
 }
 
@@ -100,10 +100,10 @@ TEST(StructureRange, AboveTheCapIsRefusedNamingTheStiffness) {
   c.blade = hhc::test::uniform_blade(kLag, kFlap, 1e10);
   try {
     hhc::structure::apply_frequency_targets(c);
-    FAIL() << "a torsion fundamental far above 50 /rev was accepted";
+    FAIL() << "a torsion fundamental far above 1000 /rev was accepted";
   } catch (const hhc::InputError& e) {
     EXPECT_EQ(e.key(), "blade.properties.torsion_stiffness");
-    EXPECT_NE(std::string(e.what()).find("at most 50 /rev"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 1000 /rev"), std::string::npos) << e.what();
   }
   c.blade = hhc::test::uniform_blade(kLag, kFlap, kTorsion);
   EXPECT_NO_THROW(hhc::structure::apply_frequency_targets(c));

@@ -266,7 +266,7 @@ def test_structure_range_cli():
     open(p, "w").write(text)
     for sub in [["modes"], ["response", "--mu", "0.1"]]:
         r = run([HHCSIM] + sub + [p, "--json"])
-        check(r.returncode == 2 and b"blade.properties.torsion_stiffness" in r.stderr and b"at most 50 /rev" in r.stderr,
+        check(r.returncode == 2 and b"blade.properties.torsion_stiffness" in r.stderr and b"at most 1000 /rev" in r.stderr,
               "%s: torsion 1e10 refused with exit 2: %d %r" % (sub[0], r.returncode, r.stderr[-300:]))
         check(r.stdout == b"", "no result printed")
 

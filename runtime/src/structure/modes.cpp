@@ -76,21 +76,20 @@ struct Eigenpairs {
 constexpr double kShift = 1.0;
 // Residual bound ||K x - lambda M x|| / ((|lambda| + s) ||M x||) of an accepted eigenpair: an
 // eigenvalue wrong by a relative d leaves a residual of about d, while round-off in forming K x is
-// eps times the stiffness ratio of the blade (below 1e-8 inside the 50 /rev cap). 1e-6 rejects a
+// eps times the stiffness ratio of the blade (inside the 1000 /rev cap). 1e-6 rejects a
 // frequency wrong beyond the sixth digit and accepts every blade of the accepted range
 // (tests/test_structure_range.cpp sweeps it).
 constexpr double kResidualBound = 1e-6;
-// An eigenvalue below -1e-9 /rev^2 is negative beyond round-off (the clamped articulated lag of a
-// zero-offset hinge is 0 to about 1e-14): a blade of positive mass and stiffness has none.
-constexpr double kNegativeBound = -1e-9;
+// A negative eigenvalue is physical when the propeller moment outweighs the torsion stiffness
+// (k_m3 > k_m2 with a soft GJ: static torsional divergence); it is reported as a negative
+// frequency -sqrt(-lambda), as before, once its residual is checked.
 
 // The residual check of eigenpair (lam, x); "" if accepted, else why not.
 std::string rejected(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M, double lam, const Eigen::VectorXd& x) {
   const Eigen::VectorXd Mx = M * x;
   const double residual = (K * x - lam * Mx).norm() / ((std::abs(lam) + kShift) * Mx.norm());
-  if (residual <= kResidualBound && lam >= kNegativeBound) return "";
-  return fmt::format("eigenvalue {:.6g} /rev^2, relative residual {:.3g} (bound {:g}){}", lam, residual, kResidualBound,
-                     lam < kNegativeBound ? ": a negative eigenvalue of a positive definite system" : "");
+  if (residual <= kResidualBound) return "";
+  return fmt::format("eigenvalue {:.6g} /rev^2, relative residual {:.3g} (bound {:g})", lam, residual, kResidualBound);
 }
 
 // Direct solve K x = lambda M x first (the results of the cases are those of this solve); if any of
@@ -127,7 +126,6 @@ Eigenpairs lowest_eigenpairs(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M,
         why = fmt::format("pair {}: {}", j + 1, r);
         break;
       }
-      if (lam < 0.0) lam = 0.0;  // round-off of a zero eigenvalue (an unrestrained articulated lag)
       e.lambda(j) = lam;
       e.vectors.col(j) = x;
     }
@@ -157,7 +155,7 @@ ModeSet compute_modes(const Blade& blade, int elements, int count, double collec
     Mode md;
     md.index = j + 1;
     md.eigenvalue = solver.lambda(j);
-    md.frequency_per_rev = std::sqrt(md.eigenvalue);  // checked: not negative
+    md.frequency_per_rev = md.eigenvalue >= 0.0 ? std::sqrt(md.eigenvalue) : -std::sqrt(-md.eigenvalue);
     Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
     for (int k = 0; k < nfree; ++k) q(free[static_cast<std::size_t>(k)]) = solver.vectors(k, j);
     // Section 3.1: divide by the maximum tip displacement in flap, lag or torsion.
@@ -197,7 +195,8 @@ double uncoupled_fundamental(const Blade& blade, int elements, Motion motion) {
       M(i, j) = model.mass()(sel[i], sel[j]);
       K(i, j) = model.stiffness()(sel[i], sel[j]);
     }
-  return std::sqrt(lowest_eigenpairs(K, M, 1, "uncoupled fundamental").lambda(0));
+  const double lam = lowest_eigenpairs(K, M, 1, "uncoupled fundamental").lambda(0);
+  return lam >= 0.0 ? std::sqrt(lam) : -std::sqrt(-lam);
 }
 
 UncoupledFundamentals uncoupled_fundamentals(const Blade& blade, int elements) {

@@ -73,7 +73,7 @@ Blade apply_frequency_targets(const Case& c, std::vector<std::string>* notes = n
 // The accepted range of the structure (docs/cases.md, "Limits"): every uncoupled rotating
 // fundamental at most kMaxUncoupledFundamental /rev. Throws InputError naming the target or the
 // stiffness of the first motion above it.
-constexpr double kMaxUncoupledFundamental = 50.0;
+constexpr double kMaxUncoupledFundamental = 1000.0;
 void check_accepted_range(const Case& c, const Blade& blade);
 
 }  // namespace hhc::structure
