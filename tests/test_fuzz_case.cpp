@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "hhc/constants.hpp"
 #include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/structure/modes.hpp"
@@ -41,7 +42,7 @@ using namespace hhc;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using hhc::kDeg;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* kFile = "fuzz_case.toml";

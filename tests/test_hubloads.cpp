@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "response_test_util.hpp"
 
@@ -12,7 +13,7 @@ using namespace hhc::response;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using hhc::kDeg;
 
 std::string blade_case(const std::string& root, int blades, double e1) {
   return R"(

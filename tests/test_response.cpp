@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 
+#include "hhc/constants.hpp"
 #include "hhc/response/hover.hpp"
 #include "hhc/response/periodic.hpp"
 #include "hhc/response/unsteady.hpp"
@@ -16,7 +17,7 @@ using namespace hhc::response;
 namespace {
 const std::string kSoft = std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml";
 const std::string kStiff = std::string(HHC_SOURCE_DIR) + "/cases/stiff_inplane.toml";
-constexpr double kDeg = M_PI / 180.0;
+using hhc::kDeg;
 }  // namespace
 
 // The Fourier solution of the augmented states equals the periodic solution of 4.21 integrated

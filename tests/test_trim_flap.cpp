@@ -14,6 +14,7 @@
 #include <cmath>
 #include <string>
 
+#include "hhc/constants.hpp"
 #include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/structure/modes.hpp"
@@ -26,7 +27,7 @@ using trim::FlapTrimModel;
 using trim::FlapTrimOptions;
 using trim::TrimState;
 
-constexpr double kPi = 3.14159265358979323846;
+using hhc::kPi;
 
 // A rotor like section 7.1's (gamma 5.5, sigma 0.07, a = 2 pi, C_W 0.005; report section 7.1),
 // built in code so the classical tests do not depend on a case file.
