@@ -30,6 +30,7 @@ ALLOWED = {
     # Unit tests of the finite-element beam: hand-built blades without a case (no tuning, meshes of
     # 5-40 elements, collectives up to 90 deg), below the analysis layer by design.
     "tests/test_structure_beam.cpp",
+    "tests/test_structure_range.cpp",  # the eigenproblem accuracy sweep of compute_modes itself (hand-built blades)
     # The analysis's own unit test: its cached modes against a direct compute_modes call.
     "tests/test_analysis.cpp",
 }

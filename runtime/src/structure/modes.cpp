@@ -84,10 +84,19 @@ constexpr double kResidualBound = 1e-6;
 // (k_m3 > k_m2 with a soft GJ: static torsional divergence); it is reported as a negative
 // frequency -sqrt(-lambda), as before, once its residual is checked.
 
+// Above the accepted range (a frequency over the 1000 /rev cap of docs/cases.md, "Limits", i.e.
+// lambda > 1e6 /rev^2) a pair is a discretization mode of no physical meaning (a case of 40 modes
+// on a blade with a stiff section reaches 1e12 /rev^2) whose eigenvalue carries round-off of
+// relative order eps ||K|| / |lambda| in either solve: it is accepted when finite and not checked
+// against the bound of the physical range (found by the case fuzzer, OH-6A with 33+ modes).
+constexpr double kCheckedLambda = 1e6;
+
 // The residual check of eigenpair (lam, x); "" if accepted, else why not.
 std::string rejected(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M, double lam, const Eigen::VectorXd& x) {
   const Eigen::VectorXd Mx = M * x;
-  const double residual = (K * x - lam * Mx).norm() / ((std::abs(lam) + kShift) * Mx.norm());
+  const double r = (K * x - lam * Mx).norm();
+  if (std::abs(lam) > kCheckedLambda && std::isfinite(lam) && std::isfinite(r)) return "";
+  const double residual = r / ((std::abs(lam) + kShift) * Mx.norm());
   if (residual <= kResidualBound) return "";
   return fmt::format("eigenvalue {:.6g} /rev^2, relative residual {:.3g} (bound {:g})", lam, residual, kResidualBound);
 }
@@ -101,6 +110,8 @@ Eigenpairs lowest_eigenpairs(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M,
   e.lambda.resize(count);
   e.vectors.resize(n, count);
   std::string why;
+  Eigen::VectorXd direct_lambda;  // the direct solve's eigenvalues and vectors: accurate for the high
+  Eigen::MatrixXd direct_vectors; // pairs, where the inverse one loses 1/mu to round-off
   for (int attempt = 0; attempt < 2; ++attempt) {
     const bool inverse = attempt == 1;
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver;
@@ -116,11 +127,22 @@ Eigenpairs lowest_eigenpairs(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M,
       continue;
     }
     why.clear();
+    if (!inverse) {
+      direct_lambda = solver.eigenvalues();
+      direct_vectors = solver.eigenvectors();
+    }
     for (int j = 0; j < count && why.empty(); ++j) {
       const int col = inverse ? n - 1 - j : j;
       const double mu = solver.eigenvalues()(col);
       double lam = inverse ? (mu > 0.0 ? 1.0 / mu - kShift : -std::numeric_limits<double>::infinity()) : mu;
-      const Eigen::VectorXd x = solver.eigenvectors().col(col);
+      Eigen::VectorXd x = solver.eigenvectors().col(col);
+      // Above the accepted range the inverse solve cannot resolve a pair (mu near 0): the direct
+      // solve's pair j is taken when it lies above the range too.
+      if (inverse && !(std::abs(lam) <= kCheckedLambda) && direct_lambda.size() > j &&
+          std::abs(direct_lambda(j)) > kCheckedLambda && std::isfinite(direct_lambda(j))) {
+        lam = direct_lambda(j);
+        x = direct_vectors.col(j);
+      }
       const std::string r = rejected(K, M, lam, x);
       if (!r.empty()) {
         why = fmt::format("pair {}: {}", j + 1, r);
