@@ -6,7 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,15 +20,36 @@
 
 namespace {
 
+// Runs hhcsim with the words of `args` (split at spaces; no shell) and returns its stdout; stderr
+// is discarded.
 std::string run(const std::string& args, int* rc) {
-  const std::string cmd = std::string(HHC_BIN_DIR) + "/hhcsim " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
+  std::vector<std::string> words = {std::string(HHC_BIN_DIR) + "/hhcsim"};
+  std::istringstream in(args);
+  for (std::string w; in >> w;) words.push_back(w);
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  int fd[2];
+  *rc = -1;
+  if (::pipe(fd) != 0) return {};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(fd[1], STDOUT_FILENO);
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    if (devnull >= 0) ::dup2(devnull, STDERR_FILENO);
+    ::close(fd[0]);
+    ::close(fd[1]);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::close(fd[1]);
   std::string out;
   char buf[4096];
-  std::size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int status = pclose(p);
-  *rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  ssize_t n = 0;
+  while ((n = ::read(fd[0], buf, sizeof buf)) > 0) out.append(buf, static_cast<std::size_t>(n));
+  ::close(fd[0]);
+  int status = 0;
+  if (pid > 0 && ::waitpid(pid, &status, 0) == pid) *rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return out;
 }
 
