@@ -32,7 +32,13 @@ cmake --build "$BUILD" -j "$JOBS"
 status=0
 # The golden outputs (docs/golden.md) are the Release build's bytes; this -O1 build without NDEBUG is
 # another build whose last bits need not match them, so the golden tests run in the Release stage only.
-ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE 'long|golden' || status=$?
+# Kept within CI's budget (docs/robustness.md, section Sanitizers, "CI budget"): the case fuzzer runs
+# 2,000 of its 20,000 default mutations here (the same generator and oracle; the Release stage runs
+# all 20,000), and the two finite-difference checks of the exact HHC sensitivities, which repeat the
+# code of HhcSensitivity.ParameterJacobians* (run here) on more harmonics, are left to the Release stage.
+export HHC_FUZZ_ITERATIONS=${HHC_FUZZ_ITERATIONS:-2000}
+ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE 'long|golden' \
+  -E '^HhcSensitivity\.ExactTransferMatchesCentralDifferences' || status=$?
 
 reports=$(find "$LOGS" -type f | sort)
 if [ -n "$reports" ]; then

@@ -12,6 +12,10 @@ foreach(src ${HHC_TEST_SOURCES})
   if(name MATCHES "^test_derive" AND TARGET hhc_derive_lib)
     target_link_libraries(${name} PRIVATE hhc_derive_lib)
   endif()
+  if(name STREQUAL "test_fuzz_case")
+    # It builds TOML itself: the shared toml++ like the case reader (runtime/src/case/toml_checked.hpp).
+    target_link_libraries(${name} PRIVATE tomlplusplus::tomlplusplus)
+  endif()
   target_compile_definitions(${name} PRIVATE HHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HHC_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

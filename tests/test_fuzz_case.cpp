@@ -17,7 +17,7 @@
 // HHC_FUZZ_ITERATIONS and HHC_FUZZ_SEED override the defaults (20000, 20261215); ctest's "long"
 // label runs 60000 mutations of another seed (tests/cli/fuzz.cmake).
 #include <gtest/gtest.h>
-#include <toml++/toml.h>
+#include "../runtime/src/case/toml_checked.hpp"  // toml++ through hhc's checked include
 
 #include <algorithm>
 #include <chrono>
@@ -1164,5 +1164,30 @@ TEST(FuzzCase, FixedFindings) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "(file)");
     EXPECT_NE(std::string(e.what()).find("not a folder"), std::string::npos) << e.what();
+  }
+}
+
+// 4. A table header that does not start with a key (byte flips of the fuzzer make `[[[`, `[[=`)
+// breaks a precondition of toml++ 3.3.0's parse_key(). This test compiled toml++ header-only, and
+// its asserting copy of the parser replaced the shared library's: the process aborted under the
+// sanitizer build (FuzzCase.MutatedCasesLoadCleanlyOrNameTheKey). Now every user of toml++ links
+// the shared library (runtime/src/case/toml_checked.hpp), which reports a parse error with the line.
+TEST(FuzzCase, TableHeaderWithoutAKeyIsAnInputError) {
+  const std::string soft = read_text(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml");
+  const std::size_t rotor = soft.find("[rotor]\n");
+  ASSERT_NE(rotor, std::string::npos);
+  const int line = 1 + static_cast<int>(std::count(soft.begin(), soft.begin() + static_cast<std::ptrdiff_t>(rotor), '\n'));
+  for (const std::string bad : {"[[[1]]]", "[[[a]]]", "[[[]]", "[[=", "[ =", "[[ ?x]]"}) {
+    SCOPED_TRACE(bad);
+    const std::string text = with(soft, "[rotor]\n", bad + "\n[rotor]\n");
+    try {
+      const Case c = parse_case(text, kFile);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(kFile, 0), 0u) << what;
+      EXPECT_NE(what.find("valid TOML"), std::string::npos) << what;
+      EXPECT_NE(what.find("line " + std::to_string(line)), std::string::npos) << what;
+    }
   }
 }

@@ -2,7 +2,7 @@
 #include "hhc/case.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
+#include "toml_checked.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Internal: a checked view of one TOML table. Every key read is recorded; finish() rejects the rest.
 #pragma once
 
-#include <toml++/toml.h>
+#include "toml_checked.hpp"
 
 #include <optional>
 #include <set>
