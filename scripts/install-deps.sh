@@ -12,7 +12,7 @@ PKGS=(
   libceres-dev                                 # verify/: numerical Jacobian checks
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev libkainjow-mustache-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-scipy   # scipy: scripts/independent/rigid_blade_unsteady.py
   gcovr                                        # scripts/fuzz_coverage.sh
 )
 missing=()

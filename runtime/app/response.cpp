@@ -17,6 +17,7 @@
 #include "hhc/cli.hpp"
 #include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
+#include "hhc/response/augmented.hpp"
 #include "hhc/response/hover.hpp"
 #include "hhc/response/model.hpp"
 #include "hhc/response/periodic.hpp"
@@ -53,7 +54,10 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
   s->add_option("--loads", o.loads, "implicit | ordered | ordered-report")
       ->check(CLI::IsMember({"implicit", "ordered", "ordered-report"}));
   s->add_option("--jacobian", o.jacobian, "analytic | fd")->check(CLI::IsMember({"analytic", "fd"}));
-  s->add_option("--linearize", o.linearize, "frozen-H (the report's linearization)")->check(CLI::IsMember({"frozen-H"}));
+  s->add_option("--linearize", o.linearize,
+                "frozen-H (default: H held, our reading of the report's forward-flight method) | full (the "
+                "augmented states of every station in the perturbation state); unsteady model only")
+      ->check(CLI::IsMember({"frozen-H", "full"}));
   s->add_option("--reverse-flow", o.reverse_flow, "4.31 (default) | 4.29")->check(CLI::IsMember({"4.31", "4.29"}));
   s->add_option("--axial-displacement", o.axial, "on | off: u, u*, u** in the loads (the report neglects them)")
       ->check(CLI::IsMember({"on", "off"}));
@@ -166,6 +170,40 @@ nlohmann::ordered_json exponents_json(const std::vector<response::FloquetExponen
   return a;
 }
 
+// The full linearization (docs/stability.md): structural exponents labelled by participation, and
+// the aerodynamic-state exponents with their station (1-based, root to tip) and x0.
+nlohmann::ordered_json structural_json(const std::vector<response::AugmentedExponent>& v) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const auto& e : v)
+    a.push_back({{"real", e.real}, {"imag", e.imag}, {"dominant", e.dominant}, {"mode", e.mode},
+                 {"participation", e.participation}});
+  return a;
+}
+nlohmann::ordered_json aero_exponents_json(const std::vector<response::AugmentedExponent>& v, bool floquet) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const auto& e : v) {
+    nlohmann::ordered_json j = {{"real", e.real}, {"imag", e.imag}, {"station", e.station}, {"x0", e.station_x},
+                                {"participation", e.participation}};
+    if (floquet) {
+      j["resolved"] = e.resolved;
+      j["multiplier_abs"] = e.multiplier_abs;
+      j["multiplier_arg"] = e.multiplier_arg;
+    }
+    a.push_back(j);
+  }
+  return a;
+}
+
+// Text output: the aerodynamic exponents in one line (the least damped one and its station).
+void print_aero_summary(const std::vector<response::AugmentedExponent>& v) {
+  if (v.empty()) return;
+  const auto it = std::max_element(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.real < b.real; });
+  std::cout << fmt::format("  aerodynamic states: {} exponents (JSON), least damped {:.5f}/rev at station {} (x0 {:.4f})\n",
+                           v.size(), it->real, it->station, it->station_x);
+}
+
+bool full_linearization(const SimOptions& o) { return o.linearize == "full" && o.aero == "unsteady"; }
+
 // Stability of a converged solution: the largest real part (per rev) of the Floquet exponents or
 // hover eigenvalues. A positive one is a converged but UNSTABLE solution (|Floquet multiplier| =
 // exp(2 pi real) > 1): reported in the JSON (`stable`) and on stderr, exit code still 0.
@@ -216,7 +254,9 @@ int run_hover(const SimOptions& o) {
   if (!trimmed.method.empty() && !trimmed.t.converged) return report_trim_failure(o, trimmed, o.mu);
   response::HoverOptions ho;
   ho.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
-  const auto hs = b.rotor->hover(b.controls, model_options(o), ho);
+  const bool full = full_linearization(o);
+  const auto hs = b.rotor->hover(b.controls, model_options(o), ho,
+                                 full ? response::Linearization::full : response::Linearization::frozen_H);
   const auto& r = hs.result;
   nlohmann::ordered_json j;
   j["case"] = o.case_file;
@@ -237,7 +277,12 @@ int run_hover(const SimOptions& o) {
   j["iterations"] = r.iterations;
   j["residual_history"] = r.residual_history;
   j["y0"] = std::vector<double>(r.y0.data(), r.y0.data() + r.y0.size());
-  j["eigenvalues"] = exponents_json(r.eigenvalues);
+  if (full) {
+    j["eigenvalues"] = structural_json(hs.structural);
+    j["aerodynamic_eigenvalues"] = aero_exponents_json(hs.aerodynamic, false);
+  } else {
+    j["eigenvalues"] = exponents_json(r.eigenvalues);
+  }
   const double hover_max_real = max_real_part(r.eigenvalues);
   j["stable"] = !(hover_max_real > 0.0);
   j["max_real"] = hover_max_real;
@@ -249,6 +294,7 @@ int run_hover(const SimOptions& o) {
                              b.controls.lambda, r.iterations);
     for (const auto& e : r.eigenvalues)
       std::cout << fmt::format("  {:>8.5f} {:+9.5f}i  mode {} ({})\n", e.real, e.imag, e.mode, e.dominant);
+    print_aero_summary(hs.aerodynamic);
   }
   return 0;
 }
@@ -266,8 +312,11 @@ int run_response(const SimOptions& o) {
   ro.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
   ro.tabulate = o.tabulate;
   ro.verbose = o.verbose;
-  const auto rs = b.rotor->response(b.controls, model_options(o), ro);
+  const bool full = full_linearization(o);
+  const auto rs = b.rotor->response(b.controls, model_options(o), ro, nullptr,
+                                    full ? response::Linearization::full : response::Linearization::frozen_H);
   const auto& r = rs.result;
+  const auto& aug = rs.augmented;
   nlohmann::ordered_json j;
   j["case"] = o.case_file;
   j["mu"] = o.mu;
@@ -290,7 +339,12 @@ int run_response(const SimOptions& o) {
   j["iterations"] = r.iterations;
   j["residual_history"] = norms;
   j["convergence"] = o.convergence;
-  j["floquet"] = exponents_json(r.floquet);
+  if (full) {
+    j["floquet"] = structural_json(aug.structural);
+    j["floquet_aerodynamic"] = aero_exponents_json(aug.aerodynamic, true);
+  } else {
+    j["floquet"] = exponents_json(r.floquet);
+  }
   const double floquet_max_real = max_real_part(r.floquet);
   j["stable"] = !(floquet_max_real > 0.0);
   j["floquet_max_real"] = floquet_max_real;
@@ -335,7 +389,13 @@ int run_response(const SimOptions& o) {
   j["CP"] = hl.CP;
   j["CH"] = hl.CH;
   for (int i = 0; i < 6; ++i) j["root_loads"][hubloads::root_name(i)] = harmonics_json(hl.root[static_cast<std::size_t>(i)]);
-  if (o.timing) j["timing"] = {{"total_s", r.time_total_s}, {"jacobian_s", r.time_jacobian_s}};
+  if (o.timing) {
+    j["timing"] = {{"total_s", r.time_total_s}, {"jacobian_s", r.time_jacobian_s}};
+    if (full) {
+      j["timing"]["floquet_full_s"] = aug.time_s;
+      j["timing"]["floquet_full_rhs"] = aug.rhs_evaluations;
+    }
+  }
   if (!o.csv.empty()) {
     std::ostringstream csv;
     csv << "psi_deg,flap_w,lag_v,torsion_phi\n";
@@ -352,6 +412,7 @@ int run_response(const SimOptions& o) {
                              o.convergence, norms.empty() ? 0.0 : norms.back());
     for (const auto& e : r.floquet)
       std::cout << fmt::format("  {:>9.5f} {:+9.5f}i  mode {} ({})\n", e.real, e.imag, e.mode, e.dominant);
+    print_aero_summary(aug.aerodynamic);
     std::cout << (floquet_max_real > 0.0 ? fmt::format("UNSTABLE: largest Floquet real part {:+.5f}/rev\n", floquet_max_real)
                                          : std::string("stable\n"));
   }

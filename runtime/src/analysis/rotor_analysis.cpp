@@ -1,6 +1,8 @@
 // One analysis pipeline: hhc/analysis/rotor_analysis.hpp.
 #include "hhc/analysis/rotor_analysis.hpp"
 
+#include <algorithm>
+
 #include <utility>
 
 namespace hhc::analysis {
@@ -94,21 +96,52 @@ response::Controls RotorAnalysis::controls(const TrimSolution& t) const {
 }
 
 HoverSolution RotorAnalysis::hover(const response::Controls& controls, const response::ModelOptions& model,
-                                   const response::HoverOptions& options) const {
+                                   const response::HoverOptions& options, response::Linearization linearization) const {
   HoverSolution s;
   s.controls = controls;
   s.modal = this->model(controls.theta0, model);
-  s.result = response::solve_hover(*s.modal.model, controls, options, s.modal.labels, s.modal.weights);
+  // Quasisteady aerodynamics has no aerodynamic states: both linearizations are the same analysis.
+  if (linearization == response::Linearization::full && model.aero == response::AeroModel::unsteady) {
+    s.linearization = linearization;
+    auto aug = response::solve_hover_full(*s.modal.model, controls, options, s.modal.labels);
+    s.result = std::move(aug.hover);
+    s.structural = std::move(aug.structural);
+    s.aerodynamic = std::move(aug.aerodynamic);
+  } else {
+    s.result = response::solve_hover(*s.modal.model, controls, options, s.modal.labels, s.modal.weights);
+  }
   return s;
 }
 
 ResponseSolution RotorAnalysis::response(const response::Controls& controls, const response::ModelOptions& model,
                                          const response::ResponseOptions& options,
-                                         const response::FourierSeries* initial) const {
+                                         const response::FourierSeries* initial,
+                                         response::Linearization linearization) const {
   ResponseSolution s;
   s.controls = controls;
   s.modal = this->model(controls.theta0, model);
-  s.result = response::solve_periodic(*s.modal.model, controls, options, s.modal.labels, initial, s.modal.weights);
+  const bool full = linearization == response::Linearization::full && model.aero == response::AeroModel::unsteady;
+  response::ResponseOptions ro = options;
+  if (full) ro.floquet = false;  // replaced by the full linearization's below
+  s.result = response::solve_periodic(*s.modal.model, controls, ro, s.modal.labels, initial, s.modal.weights);
+  if (full && options.floquet) {
+    s.linearization = linearization;
+    auto& r = s.result;
+    if (r.converged) {
+      // The tolerance the next iteration would use (0.01 x the last norm, section 3.4.2), as the
+      // frozen-H Floquet pass of solve_periodic does.
+      const double rtol = r.history.empty() ? ro.rtol_min
+                                            : std::clamp(0.01 * r.history.back().norm, ro.rtol_min, r.history.back().rtol);
+      if (!response::augmented_floquet(*s.modal.model, controls, r.y, r.H, ro, rtol, s.modal.labels, s.augmented)) {
+        r.converged = false;
+        r.failure = s.augmented.failure;
+      } else {
+        r.transition = s.augmented.transition;
+        for (const auto& e : s.augmented.structural) r.floquet.push_back(e);
+        r.time_total_s += s.augmented.time_s;
+      }
+    }
+  }
   return s;
 }
 

@@ -21,6 +21,7 @@
 #include "hhc/case.hpp"
 #include "hhc/hhc/plant.hpp"
 #include "hhc/hubloads/hubloads.hpp"
+#include "hhc/response/augmented.hpp"
 #include "hhc/response/hover.hpp"
 #include "hhc/response/model.hpp"
 #include "hhc/response/model_source.hpp"
@@ -53,12 +54,21 @@ struct ResponseSolution {
   response::Controls controls;
   response::ModalModel modal;
   response::ResponseResult result;  // result.converged false: result.failure, result.history
+  // The linearization of the Floquet analysis (docs/stability.md). full (unsteady aerodynamics
+  // only): result.floquet holds the structural exponents of the augmented analysis, and augmented
+  // its transition matrix, the structural and the aerodynamic-state exponents.
+  response::Linearization linearization = response::Linearization::frozen_H;
+  response::AugmentedFloquet augmented;
 };
 
 struct HoverSolution {
   response::Controls controls;
   response::ModalModel modal;
   response::HoverResult result;  // result.converged false: result.failure, result.residual_history
+  // full (unsteady aerodynamics only): result.S is the augmented matrix; the structural and the
+  // aerodynamic-state eigenvalues of the augmented system (docs/stability.md).
+  response::Linearization linearization = response::Linearization::frozen_H;
+  std::vector<response::AugmentedExponent> structural, aerodynamic;
 };
 
 // Stations of the hub-load integration: those of the equations of motion (default, in exact
@@ -98,11 +108,13 @@ class RotorAnalysis final : public response::ModelSource {
 
   // Hover equilibrium and eigenvalues (section 3.2) at the given controls.
   HoverSolution hover(const response::Controls& controls, const response::ModelOptions& model,
-                      const response::HoverOptions& options = {}) const;
+                      const response::HoverOptions& options = {},
+                      response::Linearization linearization = response::Linearization::frozen_H) const;
   // Forward-flight periodic response with Floquet exponents (section 3.4; options.floquet).
   ResponseSolution response(const response::Controls& controls, const response::ModelOptions& model,
                             const response::ResponseOptions& options,
-                            const response::FourierSeries* initial = nullptr) const;
+                            const response::FourierSeries* initial = nullptr,
+                            response::Linearization linearization = response::Linearization::frozen_H) const;
   // Hub and root loads of a converged response (Chapter V).
   hubloads::HubLoads hub_loads(const ResponseSolution& s, HubQuadrature q = HubQuadrature::eom,
                                const hubloads::HubLoadOptions& options = {}) const;

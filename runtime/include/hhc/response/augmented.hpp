@@ -1,0 +1,116 @@
+// The full linearization of the unsteady model: the finite-state augmented states of every
+// spanwise station (Eqns 4.21, 4.56, 4.57) join the perturbation state (docs/response.md section 3).
+//
+// Perturbation state x = [dy (m); dy* (m); dX_1,1 dX_2,1 ... dX_1,ns dX_2,ns], n = 2m + 2 ns.
+// At each station s, with k_s = U_y0''/bR = (x0 + e1)/bR constant (4.57):
+//
+//   dX_s* = [0 1; A21_s A22_s] dX_s + [0; dQ_s]                  (4.21: linear, time-invariant)
+//   dH_s  = 0.006825 k_s^2 dX_1,s + 0.10805 k_s dX_2,s            (4.22)
+//   R_y dy + R_y* dy* + R_y** dy** + R_H dH = 0                  (the loads' H column)
+//   dQ_s  = Q_y,s dy + Q_y*,s dy* + Q_y**,s dy**                  (the kernel's Q output row)
+//
+// R_y, R_y*, R_y**, R_H and Q_y, Q_y*, Q_y** are the generated kernels' exact Jacobians
+// (BladeModel::evaluate with ParameterJacobians), nothing else.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <string>
+#include <vector>
+
+#include "hhc/response/hover.hpp"
+#include "hhc/response/model.hpp"
+#include "hhc/response/periodic.hpp"
+
+namespace hhc::response {
+
+// Stability linearization of the unsteady model: full = the augmented states of every station in
+// the perturbation state; frozen_H = H held at its base value (hover.cpp, periodic.cpp).
+enum class Linearization { full, frozen_H };
+const char* to_string(Linearization l);
+
+// An exponent of the full linearization: structural (a mode) or aerodynamic (a station).
+struct AugmentedExponent : FloquetExponent {
+  bool structural = true;       // false: an aerodynamic-state exponent
+  int station = 0;              // aerodynamic: the station (1-based, root to tip)
+  double station_x = 0.0;       // aerodynamic: its x0 (over l)
+  double participation = 1.0;   // participation of its mode (structural) or station (aerodynamic)
+  bool resolved = true;         // Floquet: false when |multiplier| is below the integration's
+                                // resolution; real/imag are then the psi-averaged system's
+};
+
+// Coefficients of 4.21/4.22 at one station.
+struct StationAero {
+  double k = 0.0;          // reduced frequency U_y0''/bR
+  double a21 = 0.0, a22 = 0.0;  // 4.57
+  double h1 = 0.0, h2 = 0.0;    // dH = h1 dX1 + h2 dX2 (4.22)
+};
+std::vector<StationAero> station_aero(const BladeModel& model);
+
+// The psi-dependent blocks of the full linearization at one azimuth:
+//   dy** = Kq [dy; dy*] - P dH,       dQ = Gq [dy; dy*] + Qydd dy**.
+struct AugmentedBlocks {
+  Eigen::MatrixXd Kq;    // m x 2m  (-R_y**^-1 [R_y R_y*])
+  Eigen::MatrixXd P;     // m x ns  (R_y**^-1 R_H)
+  Eigen::MatrixXd Gq;    // ns x 2m ([Q_y Q_y*])
+  Eigen::MatrixXd Qydd;  // ns x m
+};
+
+// Blocks about (y, y*, y**) at psi with the per-station H (the base value the loads use) and the
+// frozen-H Jacobians; jacobian = fd replaces R_y, R_y*, R_y** by central differences of the same
+// kernels (R_H and the Q row stay the kernels' exact ones).
+void augmented_blocks(const BladeModel& model, const Eigen::VectorXd& y, const Eigen::VectorXd& yd,
+                      const Eigen::VectorXd& ydd, double psi, const Controls& c, const std::vector<double>& H,
+                      JacobianMode jacobian, double fd_step, AugmentedBlocks& out);
+
+// The dense augmented matrix A of x* = A x (n x n) from the blocks.
+Eigen::MatrixXd augmented_matrix(const AugmentedBlocks& b, const std::vector<StationAero>& aero);
+
+// Structured product Y = A X (X: n x c) without forming A: cost c (2 ns + 3 m ns + 2 m^2 + ...)
+// instead of c n^2.
+void augmented_apply(const AugmentedBlocks& b, const std::vector<StationAero>& aero, const Eigen::MatrixXd& X,
+                     Eigen::MatrixXd& Y);
+
+// Labels of the eigenvalues of a first-order system with state [dy; dy*; aerodynamic states]
+// (n_aero = 2 ns, 0 for the 2m-state systems) by participation factors p_ji = |W_ij V_ji|
+// (V right eigenvectors, W = V^-1): scale-free. The 2m eigenvalues with the largest structural
+// participation are structural; each mode receives exactly two of them (greedy assignment by
+// participation, so no two pairs carry the same mode), the others are aerodynamic and are
+// assigned to stations the same way. Fills mode/dominant/kind/station/participation of `out`
+// (one entry per eigenvalue, in the order of `eigenvalues`; real/imag are left as they are).
+// not_structural (optional, one per eigenvalue): eigenvalues that may not be structural.
+void label_exponents(const Eigen::MatrixXcd& V, int m, int ns, const std::vector<std::string>& labels,
+                     const std::vector<double>& station_x, std::vector<AugmentedExponent>& out,
+                     const std::vector<bool>* not_structural = nullptr);
+
+// Sort structural exponents by (mode, -imag) and aerodynamic ones by (station, real) and split.
+void split_exponents(const std::vector<AugmentedExponent>& all, std::vector<AugmentedExponent>& structural,
+                     std::vector<AugmentedExponent>& aerodynamic);
+
+// Hover with the full linearization: the equilibrium by solve_hover (its frozen-H eigenvalues are
+// replaced), H = Q/2 at every station, the (2m + 2ns) matrix S and its eigenvalues labelled.
+struct AugmentedHover {
+  HoverResult hover;  // equilibrium (converged, y0, ...); hover.S = the augmented matrix
+  std::vector<AugmentedExponent> structural, aerodynamic;
+};
+AugmentedHover solve_hover_full(const BladeModel& model, const Controls& controls, const HoverOptions& options,
+                                const std::vector<std::string>& labels);
+
+// Floquet analysis with the full linearization about a converged periodic response (y, H Fourier
+// series, H per station), structured: the transition matrix of the 2m + 2ns states by CVODE (Adams)
+// with the right-hand side applied blockwise (augmented_apply) from a trigonometric table of the
+// blocks (opt.tabulate azimuths, 0: the model at every step). Returns false with `failure` set
+// when the integration fails.
+struct AugmentedFloquet {
+  Eigen::MatrixXd transition;                  // n x n
+  std::vector<AugmentedExponent> structural, aerodynamic;
+  long model_evaluations = 0, rhs_evaluations = 0;
+  double time_s = 0.0;
+  std::string failure;
+};
+// rtol: CVODE relative tolerance (the last one of the quasilinearization; absolute 1e-3 rtol).
+bool augmented_floquet(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
+                       const ResponseOptions& opt, double rtol, const std::vector<std::string>& labels,
+                       AugmentedFloquet& out);
+
+}  // namespace hhc::response

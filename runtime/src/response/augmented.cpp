@@ -1,0 +1,425 @@
+#include "hhc/response/augmented.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <tuple>
+#include <numeric>
+#include <stdexcept>
+
+namespace hhc::response {
+
+const char* to_string(Linearization l) { return l == Linearization::full ? "full" : "frozen-H"; }
+
+std::vector<StationAero> station_aero(const BladeModel& model) {
+  std::vector<StationAero> a;
+  for (const auto& s : model.stations()) {
+    StationAero t;
+    t.k = (s.x0 + model.e1()) / model.bR();  // U_y0'' = x0 + e1 (4.57)
+    t.a21 = -0.01365 * t.k * t.k;
+    t.a22 = -0.3455 * t.k;
+    t.h1 = 0.006825 * t.k * t.k;  // = -A21/2
+    t.h2 = 0.10805 * t.k;         // = -(2162/6910) A22
+    a.push_back(t);
+  }
+  return a;
+}
+
+void augmented_blocks(const BladeModel& model, const Eigen::VectorXd& y, const Eigen::VectorXd& yd,
+                      const Eigen::VectorXd& ydd, double psi, const Controls& c, const std::vector<double>& H,
+                      JacobianMode jacobian, double fd_step, AugmentedBlocks& out) {
+  if (model.options().aero != AeroModel::unsteady)
+    throw std::invalid_argument("augmented_blocks: the full linearization needs the unsteady model");
+  const int m = model.modes();
+  Evaluation ev;
+  ParameterJacobians pj;
+  model.evaluate(y, yd, ydd, psi, c, H, true, ev, 0.0, &pj);
+  if (jacobian == JacobianMode::fd) finite_difference_jacobians(model, y, yd, ydd, psi, c, H, 0.0, fd_step, ev);
+  Eigen::PartialPivLU<Eigen::MatrixXd> A(ev.R_ydd);
+  out.Kq.resize(m, 2 * m);
+  out.Kq.leftCols(m) = -A.solve(ev.R_y);
+  out.Kq.rightCols(m) = -A.solve(ev.R_yd);
+  out.P = A.solve(pj.R_H);
+  out.Gq.resize(pj.Q_y.rows(), 2 * m);
+  out.Gq << pj.Q_y, pj.Q_yd;
+  out.Qydd = pj.Q_ydd;
+}
+
+Eigen::MatrixXd augmented_matrix(const AugmentedBlocks& b, const std::vector<StationAero>& aero) {
+  const int m = static_cast<int>(b.Kq.rows()), ns = static_cast<int>(aero.size()), n = 2 * m + 2 * ns;
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(ns, 2 * ns);  // dH = D dX
+  for (int s = 0; s < ns; ++s) {
+    D(s, 2 * s) = aero[static_cast<std::size_t>(s)].h1;
+    D(s, 2 * s + 1) = aero[static_cast<std::size_t>(s)].h2;
+  }
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  A.block(0, m, m, m).setIdentity();
+  // dy** = Kq q - P D x
+  A.block(m, 0, m, 2 * m) = b.Kq;
+  const Eigen::MatrixXd PD = b.P * D;
+  A.block(m, 2 * m, m, 2 * ns) = -PD;
+  // dQ = (Gq + Qydd Kq) q - Qydd P D x, into the X2 rows
+  const Eigen::MatrixXd dQq = b.Gq + b.Qydd * b.Kq, dQx = -b.Qydd * PD;
+  for (int s = 0; s < ns; ++s) {
+    const int r1 = 2 * m + 2 * s, r2 = r1 + 1;
+    A(r1, r2) = 1.0;
+    A(r2, r1) = aero[static_cast<std::size_t>(s)].a21;
+    A(r2, r2) = aero[static_cast<std::size_t>(s)].a22;
+    A.block(r2, 0, 1, 2 * m) += dQq.row(s);
+    A.block(r2, 2 * m, 1, 2 * ns) += dQx.row(s);
+  }
+  return A;
+}
+
+void augmented_apply(const AugmentedBlocks& b, const std::vector<StationAero>& aero, const Eigen::MatrixXd& X,
+                     Eigen::MatrixXd& Y) {
+  const int m = static_cast<int>(b.Kq.rows()), ns = static_cast<int>(aero.size());
+  const Eigen::Index c = X.cols();
+  Y.resize(X.rows(), c);
+  Eigen::MatrixXd dH(ns, c);
+  for (int s = 0; s < ns; ++s)
+    dH.row(s) = aero[static_cast<std::size_t>(s)].h1 * X.row(2 * m + 2 * s) + aero[static_cast<std::size_t>(s)].h2 * X.row(2 * m + 2 * s + 1);
+  Y.topRows(m) = X.middleRows(m, m);
+  Eigen::MatrixXd ydd = b.Kq * X.topRows(2 * m);
+  ydd.noalias() -= b.P * dH;
+  Eigen::MatrixXd dQ = b.Gq * X.topRows(2 * m);
+  dQ.noalias() += b.Qydd * ydd;
+  Y.middleRows(m, m) = ydd;
+  for (int s = 0; s < ns; ++s) {
+    const auto& a = aero[static_cast<std::size_t>(s)];
+    const int r1 = 2 * m + 2 * s, r2 = r1 + 1;
+    Y.row(r1) = X.row(r2);
+    Y.row(r2) = a.a21 * X.row(r1) + a.a22 * X.row(r2) + dQ.row(s);
+  }
+}
+
+void label_exponents(const Eigen::MatrixXcd& V, int m, int ns, const std::vector<std::string>& labels,
+                     const std::vector<double>& station_x, std::vector<AugmentedExponent>& out,
+                     const std::vector<bool>* not_structural) {
+  const int n = static_cast<int>(V.cols());
+  if (n != 2 * m + 2 * ns || static_cast<int>(V.rows()) != n)
+    throw std::invalid_argument("label_exponents: eigenvector matrix of the wrong size");
+  out.resize(static_cast<std::size_t>(n));
+  // Participation factors p(state j, eigenvalue i) = |W_ij V_ji|, W = V^-1 (sum over j of W_ij V_ji = 1).
+  const Eigen::MatrixXcd W = V.fullPivLu().inverse();
+  Eigen::MatrixXd p(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) p(j, i) = std::abs(W(i, j) * V(j, i));
+  // Participation of eigenvalue i in mode k (y_k and y*_k) and in station s (X_1,s and X_2,s).
+  Eigen::MatrixXd pm(m, n), ps(std::max(ns, 1), n);
+  ps.setZero();
+  for (int i = 0; i < n; ++i) {
+    const double tot = std::max(p.col(i).sum(), 1e-300);
+    for (int k = 0; k < m; ++k) pm(k, i) = (p(k, i) + p(m + k, i)) / tot;
+    for (int s = 0; s < ns; ++s) ps(s, i) = (p(2 * m + 2 * s, i) + p(2 * m + 2 * s + 1, i)) / tot;
+  }
+  // The 2m eigenvalues with the largest structural participation are the structural ones.
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  auto excluded = [&](int i) { return not_structural && (*not_structural)[static_cast<std::size_t>(i)]; };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    if (excluded(a) != excluded(b)) return !excluded(a);
+    return pm.col(a).sum() > pm.col(b).sum();
+  });
+  std::vector<bool> structural(static_cast<std::size_t>(n), false);
+  for (int r = 0; r < std::min(2 * m, n); ++r)
+    if (!excluded(order[static_cast<std::size_t>(r)])) structural[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])] = true;
+  // Greedy assignment, capacity two per mode (per station): the largest participations first.
+  auto assign = [&](const Eigen::MatrixXd& part, bool want_structural, std::vector<int>& owner) {
+    owner.assign(static_cast<std::size_t>(n), -1);
+    std::vector<int> count(static_cast<std::size_t>(part.rows()), 0);
+    std::vector<std::tuple<double, int, int>> cand;
+    for (int i = 0; i < n; ++i) {
+      if (structural[static_cast<std::size_t>(i)] != want_structural) continue;
+      for (int k = 0; k < part.rows(); ++k) cand.emplace_back(part(k, i), i, k);
+    }
+    std::stable_sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
+    for (const auto& [v, i, k] : cand) {
+      if (owner[static_cast<std::size_t>(i)] >= 0 || count[static_cast<std::size_t>(k)] >= 2) continue;
+      owner[static_cast<std::size_t>(i)] = k;
+      ++count[static_cast<std::size_t>(k)];
+    }
+    // Any left (more eigenvalues of this kind than 2 x owners): the largest participation.
+    for (int i = 0; i < n; ++i)
+      if (structural[static_cast<std::size_t>(i)] == want_structural && owner[static_cast<std::size_t>(i)] < 0) {
+        Eigen::Index k = 0;
+        part.col(i).maxCoeff(&k);
+        owner[static_cast<std::size_t>(i)] = static_cast<int>(k);
+      }
+  };
+  std::vector<int> om, os;
+  assign(pm, true, om);
+  if (ns > 0) assign(ps, false, os);
+  for (int i = 0; i < n; ++i) {
+    AugmentedExponent& e = out[static_cast<std::size_t>(i)];
+    e.structural = structural[static_cast<std::size_t>(i)];
+    if (e.structural) {
+      const int k = om[static_cast<std::size_t>(i)];
+      e.mode = k + 1;
+      e.dominant = k < static_cast<int>(labels.size()) ? labels[static_cast<std::size_t>(k)] : "";
+      e.participation = pm(k, i);
+      e.station = 0;
+      e.station_x = 0.0;
+    } else {
+      const int s = os[static_cast<std::size_t>(i)];
+      e.mode = 0;
+      e.dominant = "aerodynamic";
+      e.station = s + 1;
+      e.station_x = s < static_cast<int>(station_x.size()) ? station_x[static_cast<std::size_t>(s)] : 0.0;
+      e.participation = ps(s, i);
+    }
+  }
+}
+
+void split_exponents(const std::vector<AugmentedExponent>& all, std::vector<AugmentedExponent>& structural,
+                     std::vector<AugmentedExponent>& aerodynamic) {
+  structural.clear();
+  aerodynamic.clear();
+  for (const auto& e : all) (e.structural ? structural : aerodynamic).push_back(e);
+  std::stable_sort(structural.begin(), structural.end(), [](const AugmentedExponent& a, const AugmentedExponent& b) {
+    if (a.mode != b.mode) return a.mode < b.mode;
+    return a.imag > b.imag;
+  });
+  std::stable_sort(aerodynamic.begin(), aerodynamic.end(), [](const AugmentedExponent& a, const AugmentedExponent& b) {
+    if (a.station != b.station) return a.station < b.station;
+    if (a.real != b.real) return a.real > b.real;
+    return a.imag > b.imag;
+  });
+}
+
+AugmentedHover solve_hover_full(const BladeModel& model, const Controls& controls, const HoverOptions& options,
+                                const std::vector<std::string>& labels) {
+  if (model.options().aero != AeroModel::unsteady)
+    throw std::invalid_argument("solve_hover_full: the full linearization needs the unsteady model");
+  AugmentedHover out;
+  out.hover = solve_hover(model, controls, options, labels, {});
+  if (!out.hover.converged) return out;
+  out.hover.eigenvalues.clear();
+  Controls c = controls;
+  c.mu = 0.0;
+  const int m = model.modes(), ns = static_cast<int>(model.stations().size());
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(m);
+  // The equilibrium's H = Q/2 at every station (4.64): H_f = Q_f = 0 with the predictor gain 1/2.
+  Evaluation ev;
+  model.evaluate(out.hover.y0, z, z, 0.0, c, std::vector<double>(static_cast<std::size_t>(2 * ns), 0.0), false, ev, 0.5);
+  std::vector<double> H(static_cast<std::size_t>(ns)), sx;
+  for (int s = 0; s < ns; ++s) H[static_cast<std::size_t>(s)] = 0.5 * ev.stations[static_cast<std::size_t>(s)].Q;
+  for (const auto& st : model.stations()) sx.push_back(st.x0);
+  AugmentedBlocks blocks;
+  augmented_blocks(model, out.hover.y0, z, z, 0.0, c, H, options.jacobian, options.fd_step, blocks);
+  out.hover.S = augmented_matrix(blocks, station_aero(model));
+  Eigen::EigenSolver<Eigen::MatrixXd> es(out.hover.S);
+  std::vector<AugmentedExponent> all;
+  label_exponents(es.eigenvectors(), m, ns, labels, sx, all);
+  for (Eigen::Index j = 0; j < out.hover.S.rows(); ++j) {
+    all[static_cast<std::size_t>(j)].real = es.eigenvalues()(j).real();
+    all[static_cast<std::size_t>(j)].imag = es.eigenvalues()(j).imag();
+  }
+  split_exponents(all, out.structural, out.aerodynamic);
+  for (const auto& e : out.structural) out.hover.eigenvalues.push_back(e);
+  return out;
+}
+
+namespace {
+
+struct FloquetData {
+  const BladeModel* model;
+  const Controls* controls;
+  const FourierSeries* y;
+  const FourierSeries* H;
+  const ResponseOptions* opt;
+  std::vector<StationAero> aero;
+  int n = 0;
+  long evals = 0, rhs = 0;
+  // Trigonometric table of the blocks: entry h (0: mean, 2h-1: cos h psi, 2h: sin h psi).
+  int table_n = 0;
+  std::vector<AugmentedBlocks> table;
+  AugmentedBlocks cur;
+  Eigen::MatrixXd X, Y;
+
+  void blocks_at(double psi, AugmentedBlocks& b) {
+    Eigen::VectorXd a, ad, add, h;
+    y->eval(psi, &a, &ad, &add);
+    H->eval(psi, &h, nullptr, nullptr);
+    const std::vector<double> Hv(h.data(), h.data() + h.size());
+    augmented_blocks(*model, a, ad, add, psi, *controls, Hv, opt->jacobian, opt->fd_step, b);
+    ++evals;
+  }
+  static void axpy(AugmentedBlocks& acc, const AugmentedBlocks& b, double f) {
+    acc.Kq += f * b.Kq;
+    acc.P += f * b.P;
+    acc.Gq += f * b.Gq;
+    acc.Qydd += f * b.Qydd;
+  }
+  static void zero_like(AugmentedBlocks& z, const AugmentedBlocks& b) {
+    z.Kq = Eigen::MatrixXd::Zero(b.Kq.rows(), b.Kq.cols());
+    z.P = Eigen::MatrixXd::Zero(b.P.rows(), b.P.cols());
+    z.Gq = Eigen::MatrixXd::Zero(b.Gq.rows(), b.Gq.cols());
+    z.Qydd = Eigen::MatrixXd::Zero(b.Qydd.rows(), b.Qydd.cols());
+  }
+  void build_table(int N) {
+    table_n = N;
+    const int nh = (N - 1) / 2;
+    AugmentedBlocks b;
+    table.assign(static_cast<std::size_t>(2 * nh + 1), AugmentedBlocks{});
+    for (int j = 0; j < N; ++j) {
+      const double psi = 2 * M_PI * j / N;
+      blocks_at(psi, b);
+      if (j == 0)
+        for (auto& t : table) zero_like(t, b);
+      axpy(table[0], b, 1.0 / N);
+      for (int h = 1; h <= nh; ++h) {
+        axpy(table[static_cast<std::size_t>(2 * h - 1)], b, 2.0 * std::cos(h * psi) / N);
+        axpy(table[static_cast<std::size_t>(2 * h)], b, 2.0 * std::sin(h * psi) / N);
+      }
+    }
+  }
+  void at(double psi) {
+    if (table_n == 0) {
+      blocks_at(psi, cur);
+      return;
+    }
+    cur = table[0];
+    const int nh = (table_n - 1) / 2;
+    for (int h = 1; h <= nh; ++h) {
+      axpy(cur, table[static_cast<std::size_t>(2 * h - 1)], std::cos(h * psi));
+      axpy(cur, table[static_cast<std::size_t>(2 * h)], std::sin(h * psi));
+    }
+  }
+};
+
+int floquet_rhs(sunrealtype t, N_Vector Z, N_Vector Zd, void* user) {
+  auto* d = static_cast<FloquetData*>(user);
+  d->at(t);
+  ++d->rhs;
+  const int n = d->n;
+  Eigen::Map<const Eigen::MatrixXd> z(N_VGetArrayPointer(Z), n, n);
+  Eigen::Map<Eigen::MatrixXd> zd(N_VGetArrayPointer(Zd), n, n);
+  d->X = z;
+  augmented_apply(d->cur, d->aero, d->X, d->Y);
+  zd = d->Y;
+  for (Eigen::Index i = 0; i < zd.size(); ++i)
+    if (!std::isfinite(zd.data()[i])) return 1;
+  return 0;
+}
+
+}  // namespace
+
+bool augmented_floquet(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
+                       const ResponseOptions& opt, double rtol, const std::vector<std::string>& labels,
+                       AugmentedFloquet& out) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const int m = model.modes(), ns = static_cast<int>(model.stations().size()), n = 2 * m + 2 * ns;
+  FloquetData d{&model, &c, &y, &H, &opt, station_aero(model), n, 0, 0, 0, {}, {}, {}, {}};
+  if (opt.tabulate > 0) d.build_table(opt.tabulate | 1);
+  SUNContext ctx = nullptr;
+  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+  N_Vector Z = N_VNew_Serial(static_cast<sunindextype>(n) * n, ctx);
+  Eigen::Map<Eigen::MatrixXd>(N_VGetArrayPointer(Z), n, n).setIdentity();
+  void* cv = CVodeCreate(CV_ADAMS, ctx);
+  SUNNonlinearSolver nls = SUNNonlinSol_FixedPoint(Z, 0, ctx);
+  CVodeInit(cv, floquet_rhs, 0.0, Z);
+  CVodeSetUserData(cv, &d);
+  CVodeSetNonlinearSolver(cv, nls);
+  CVodeSetMaxNumSteps(cv, 200000);
+  const double tol = std::max(opt.rtol_min, rtol);
+  CVodeSStolerances(cv, tol, tol * 1e-3);
+  CVodeSetStopTime(cv, 2 * M_PI);
+  sunrealtype t = 0;
+  const int flag = CVode(cv, 2 * M_PI, Z, &t, CV_NORMAL);
+  bool ok = flag >= 0;
+  if (!ok) out.failure = "CVODE failed (flag " + std::to_string(flag) + ") in the augmented transition matrix";
+  else out.transition = Eigen::Map<Eigen::MatrixXd>(N_VGetArrayPointer(Z), n, n);
+  CVodeFree(&cv);
+  SUNNonlinSolFree(nls);
+  N_VDestroy(Z);
+  SUNContext_Free(&ctx);
+  out.model_evaluations = d.evals;
+  out.rhs_evaluations = d.rhs;
+  if (!ok) return false;
+
+  // psi-averaged augmented matrix: frequency branches, and the estimate for unresolved multipliers.
+  const int NB = 16;
+  Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(n, n);
+  AugmentedBlocks b;
+  for (int j = 0; j < NB; ++j) {
+    d.blocks_at(2 * M_PI * j / NB, b);
+    Abar += augmented_matrix(b, d.aero) / NB;
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> es(out.transition), eb(Abar);
+  const Eigen::VectorXcd L = es.eigenvalues(), lb = eb.eigenvalues();
+  std::vector<double> sx;
+  for (const auto& s : model.stations()) sx.push_back(s.x0);
+  // A multiplier is known to (integration tolerance) x ||Phi|| absolutely: resolved (relative
+  // error below ~1e-4, exponent error below ~2e-5 per rev) only above 1e4 times that. The fast
+  // aerodynamic roots of the outer stations (~ -0.3 k per rev, k up to 36: multipliers ~1e-30) are not.
+  const double resolve_floor = 1e4 * std::max(tol, 1e3 * std::numeric_limits<double>::epsilon()) *
+                       out.transition.cwiseAbs().rowwise().sum().maxCoeff();
+  std::vector<bool> unresolved(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) unresolved[static_cast<std::size_t>(j)] = std::abs(L(j)) < resolve_floor;
+  std::vector<AugmentedExponent> all;
+  label_exponents(es.eigenvectors(), m, ns, labels, sx, all, &unresolved);
+  std::vector<AugmentedExponent> avg;
+  label_exponents(eb.eigenvectors(), m, ns, labels, sx, avg);
+  // Branch of each resolved multiplier: the closest exp(2 pi lambda) of the averaged system.
+  std::vector<bool> used(static_cast<std::size_t>(n), false);
+  for (int j = 0; j < n; ++j) {
+    if (unresolved[static_cast<std::size_t>(j)]) continue;
+    AugmentedExponent& fe = all[static_cast<std::size_t>(j)];
+    fe.multiplier_abs = std::abs(L(j));
+    fe.multiplier_arg = std::arg(L(j));
+    fe.real = std::log(fe.multiplier_abs) / (2 * M_PI);
+    int best = -1;
+    double bd = 1e300;
+    for (int i = 0; i < n; ++i) {
+      if (used[static_cast<std::size_t>(i)]) continue;
+      const double dd = std::abs(std::exp(2 * M_PI * lb(i)) - L(j));
+      if (dd < bd) bd = dd, best = i;
+    }
+    double imag = fe.multiplier_arg / (2 * M_PI);
+    if (best >= 0) {
+      used[static_cast<std::size_t>(best)] = true;
+      imag += std::round(lb(best).imag() - imag);
+    }
+    fe.imag = imag;
+  }
+  // Unresolved multipliers: the remaining averaged-system eigenvalues (most negative first), with
+  // their labels; resolved = false.
+  std::vector<int> rest;
+  for (int i = 0; i < n; ++i)
+    if (!used[static_cast<std::size_t>(i)]) rest.push_back(i);
+  std::stable_sort(rest.begin(), rest.end(), [&](int a, int b2) { return lb(a).real() < lb(b2).real(); });
+  std::size_t r = 0;
+  for (int j = 0; j < n; ++j) {
+    if (!unresolved[static_cast<std::size_t>(j)]) continue;
+    AugmentedExponent& fe = all[static_cast<std::size_t>(j)];
+    fe.multiplier_abs = std::abs(L(j));
+    fe.multiplier_arg = std::arg(L(j));
+    fe.resolved = false;
+    if (r < rest.size()) {
+      const int i = rest[r++];
+      const AugmentedExponent& a = avg[static_cast<std::size_t>(i)];
+      fe.real = lb(i).real();
+      fe.imag = lb(i).imag();
+      fe.structural = false;
+      fe.mode = 0;
+      fe.dominant = "aerodynamic";
+      fe.station = a.structural ? 0 : a.station;
+      fe.station_x = a.structural ? 0.0 : a.station_x;
+      fe.participation = a.participation;
+    }
+  }
+  split_exponents(all, out.structural, out.aerodynamic);
+  out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return true;
+}
+
+}  // namespace hhc::response

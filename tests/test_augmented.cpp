@@ -1,0 +1,218 @@
+// The full linearization (issue 16): the augmented states of every station in the perturbation
+// state (runtime/src/response/augmented.cpp). Checks: the kernels' H column and Q row against
+// central differences of the same kernels; the structured product equals the dense matrix; the
+// hover eigenvalues of a flap-lag-torsion blade solve the frequency-domain characteristic equation
+// assembled independently (the transfer function H/Q of 4.21-4.22 at complex s); the labels; the
+// sanity bar of the issue; Floquet at mu -> 0 equals hover with the augmented states.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <set>
+
+#include "hhc/constants.hpp"
+#include "hhc/response/augmented.hpp"
+#include "hhc/response/hover.hpp"
+#include "hhc/response/periodic.hpp"
+#include "response_test_util.hpp"
+
+using namespace hhc;
+using namespace hhc::response;
+
+namespace {
+const std::string kSoft = std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml";
+
+struct SoftHover {
+  test_util::Setup s;
+  Controls c;
+  SoftHover() : s(test_util::setup_from_file(kSoft, 8 * kDeg)) {
+    c.theta0 = 8 * kDeg;
+    c.lambda = 0.05;
+  }
+};
+}  // namespace
+
+// R_H and Q_y, Q_y*, Q_y** (ParameterJacobians) against central differences of the same kernels
+// at a loaded, non-symmetric state (forward flight, nonzero rates, nonzero H).
+TEST(Augmented, HColumnAndQRowMatchCentralDifferences) {
+  SoftHover f;
+  const auto mm = f.s.rotor->model(f.c.theta0, ModelOptions{});
+  const BladeModel& model = *mm.model;
+  const int m = model.modes(), ns = static_cast<int>(model.stations().size());
+  Controls c = f.c;
+  c.mu = 0.3;
+  c.theta1s = -3 * kDeg;
+  Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(m, 0.02, -0.01), yd = Eigen::VectorXd::LinSpaced(m, -0.01, 0.01),
+                  ydd = Eigen::VectorXd::LinSpaced(m, 0.005, -0.003);
+  std::vector<double> H(static_cast<std::size_t>(ns));
+  for (int s = 0; s < ns; ++s) H[static_cast<std::size_t>(s)] = 0.01 + 0.001 * s;
+  const double psi = 1.1;
+  Evaluation ev, ep, em;
+  ParameterJacobians pj;
+  model.evaluate(y, yd, ydd, psi, c, H, true, ev, 0.0, &pj);
+  const double h = 1e-6;
+  double eH = 0, sH = 0;
+  for (int s = 0; s < ns; s += 7) {
+    auto Hp = H, Hm = H;
+    Hp[static_cast<std::size_t>(s)] += h;
+    Hm[static_cast<std::size_t>(s)] -= h;
+    model.evaluate(y, yd, ydd, psi, c, Hp, false, ep);
+    model.evaluate(y, yd, ydd, psi, c, Hm, false, em);
+    eH = std::max(eH, ((ep.R - em.R) / (2 * h) - pj.R_H.col(s)).cwiseAbs().maxCoeff());
+    sH = std::max(sH, pj.R_H.col(s).cwiseAbs().maxCoeff());
+  }
+  // The loads are affine in H: central differences are exact up to round-off (~1e-16 / h).
+  EXPECT_LT(eH, 1e-7 * sH);
+  const Eigen::MatrixXd* rows[3] = {&pj.Q_y, &pj.Q_yd, &pj.Q_ydd};
+  for (int a = 0; a < 3; ++a) {
+    double e = 0, sc = 0;
+    for (int j = 0; j < m; ++j) {
+      Eigen::VectorXd yp = y, ypd = yd, ypdd = ydd, ym = y, ymd = yd, ymdd = ydd;
+      Eigen::VectorXd* P[3] = {&yp, &ypd, &ypdd};
+      Eigen::VectorXd* M[3] = {&ym, &ymd, &ymdd};
+      (*P[a])(j) += h;
+      (*M[a])(j) -= h;
+      model.evaluate(yp, ypd, ypdd, psi, c, H, false, ep);
+      model.evaluate(ym, ymd, ymdd, psi, c, H, false, em);
+      for (int s = 0; s < ns; ++s) {
+        const double fd = (ep.stations[static_cast<std::size_t>(s)].Q - em.stations[static_cast<std::size_t>(s)].Q) / (2 * h);
+        e = std::max(e, std::fabs(fd - (*rows[a])(s, j)));
+        sc = std::max(sc, std::fabs((*rows[a])(s, j)));
+      }
+    }
+    // Central differences, h = 1e-6: truncation O(h^2 Q''') and round-off O(1e-16/h) ~ 1e-10.
+    EXPECT_LT(e, 1e-7 * std::max(sc, 1.0)) << "Q row " << a;
+  }
+}
+
+// augmented_apply (the structured right-hand side of the Floquet integration) equals the dense matrix.
+TEST(Augmented, StructuredProductEqualsDenseMatrix) {
+  SoftHover f;
+  const auto mm = f.s.rotor->model(f.c.theta0, ModelOptions{});
+  const BladeModel& model = *mm.model;
+  const int m = model.modes(), ns = static_cast<int>(model.stations().size()), n = 2 * m + 2 * ns;
+  Controls c = f.c;
+  c.mu = 0.3;
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(m, 0.01), z = Eigen::VectorXd::Zero(m);
+  std::vector<double> H(static_cast<std::size_t>(ns), 0.02);
+  AugmentedBlocks b;
+  augmented_blocks(model, y, z, z, 0.7, c, H, JacobianMode::analytic, 1e-6, b);
+  const auto aero = station_aero(model);
+  const Eigen::MatrixXd A = augmented_matrix(b, aero);
+  const Eigen::MatrixXd X = Eigen::MatrixXd::Random(n, 5);
+  Eigen::MatrixXd Y;
+  augmented_apply(b, aero, X, Y);
+  EXPECT_LT((Y - A * X).cwiseAbs().maxCoeff(), 1e-12 * (A.cwiseAbs().maxCoeff() * X.cwiseAbs().maxCoeff()));
+}
+
+// Flap-lag-torsion hover (soft-in-plane, 8 deg, lambda 0.05): every eigenvalue s of the assembled
+// augmented matrix makes the frequency-domain dynamic matrix singular,
+//   D(s) = R_y** s^2 + R_y* s + R_y + R_H diag(C_n(s)) (Q_y + Q_y* s + Q_y** s^2),
+//   C_n(s) = (0.006825 k_n^2 + 0.10805 k_n s) / (s^2 + 0.3455 k_n s + 0.01365 k_n^2)   (H/Q of 4.21-4.22),
+// a formulation that shares only the kernel Jacobians with the time-domain assembly. And the
+// structural count, the labels and the sanity bar of issue 16.
+TEST(Augmented, HoverEigenvaluesSolveTheCharacteristicEquation) {
+  SoftHover f;
+  const auto mm = f.s.rotor->model(f.c.theta0, ModelOptions{});
+  const BladeModel& model = *mm.model;
+  const int m = model.modes(), ns = static_cast<int>(model.stations().size());
+  HoverOptions ho;
+  const auto full_hover = solve_hover_full(model, f.c, ho, f.s.labels);
+  const auto& r = full_hover.hover;
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(static_cast<int>(full_hover.structural.size()), 2 * m);
+  ASSERT_EQ(static_cast<int>(r.eigenvalues.size()), 2 * m);
+  ASSERT_EQ(static_cast<int>(full_hover.aerodynamic.size()), 2 * ns);
+  // The Jacobians at the equilibrium (H = Q/2).
+  Evaluation ev;
+  ParameterJacobians pj;
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(m);
+  model.evaluate(r.y0, z, z, 0.0, f.c, {}, true, ev, 0.5, nullptr);
+  std::vector<double> H(static_cast<std::size_t>(ns));
+  for (int s = 0; s < ns; ++s) H[static_cast<std::size_t>(s)] = 0.5 * ev.stations[static_cast<std::size_t>(s)].Q;
+  model.evaluate(r.y0, z, z, 0.0, f.c, H, true, ev, 0.0, &pj);
+  const auto aero = station_aero(model);
+  auto D = [&](std::complex<double> s) {
+    Eigen::MatrixXcd C = Eigen::MatrixXcd::Zero(ns, ns);
+    for (int n = 0; n < ns; ++n) {
+      const double k = aero[static_cast<std::size_t>(n)].k;
+      C(n, n) = (0.006825 * k * k + 0.10805 * k * s) / (s * s + 0.3455 * k * s + 0.01365 * k * k);
+    }
+    Eigen::MatrixXcd Q = pj.Q_y.cast<std::complex<double>>() + s * pj.Q_yd.cast<std::complex<double>>() +
+                         s * s * pj.Q_ydd.cast<std::complex<double>>();
+    return Eigen::MatrixXcd(ev.R_ydd.cast<std::complex<double>>() * s * s + ev.R_yd.cast<std::complex<double>>() * s +
+                            ev.R_y.cast<std::complex<double>>() + pj.R_H.cast<std::complex<double>>() * C * Q);
+  };
+  for (const auto& e : full_hover.structural) {
+    const std::complex<double> s(e.real, e.imag);
+    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(D(s));
+    const auto sv = svd.singularValues();
+    // Singular to round-off of the 12 x 12 dynamic matrix (condition of the modal matrices ~1e4).
+    EXPECT_LT(sv(m - 1), 1e-9 * sv(0)) << "structural eigenvalue " << s << " (" << e.dominant << ", mode " << e.mode << ")";
+  }
+  // Each mode carries exactly one pair (the duplicate label of issue 16 is gone).
+  std::multiset<int> modes;
+  for (const auto& e : full_hover.structural) modes.insert(e.mode);
+  for (int k = 1; k <= m; ++k) EXPECT_EQ(modes.count(k), 2u) << "mode " << k;
+  // The slowest aerodynamic exponent belongs to the innermost station (k ~ 0.14: about -0.0066/rev).
+  double slowest = -1e9;
+  int st = 0;
+  for (const auto& e : full_hover.aerodynamic)
+    if (e.real > slowest) slowest = e.real, st = e.station;
+  EXPECT_EQ(st, 1);
+  EXPECT_LT(slowest, 0.0);
+  // Sanity bar (issue 16): first-flap damping with the full linearization within 10 % of the
+  // quasisteady one (the frozen-H value is about half of it).
+  ModelOptions mq;
+  mq.aero = AeroModel::quasisteady;
+  const auto mmq = f.s.rotor->model(f.c.theta0, mq);
+  const BladeModel& mqs = *mmq.model;
+  const auto q = solve_hover(mqs, f.c, ho, f.s.labels, {});
+  ASSERT_TRUE(q.converged);
+  auto first_flap = [](const auto& v) {
+    double best = 0, imag = 1e9;
+    for (const auto& e : v)
+      if (e.dominant == "flap" && e.imag > 0 && e.imag < imag) imag = e.imag, best = e.real;
+    return best;
+  };
+  const double full = first_flap(full_hover.structural), qs = first_flap(q.eigenvalues);
+  EXPECT_NEAR(full / qs, 1.0, 0.10) << "full " << full << " quasisteady " << qs;
+}
+
+// Floquet with the full linearization at mu -> 0 equals the hover eigenvalues with the augmented
+// states (the transition matrix of the 2m + 2ns states against the eigenvalues of the assembled
+// matrix).
+TEST(Augmented, FloquetHoverLimit) {
+  SoftHover f;
+  const auto mm = f.s.rotor->model(f.c.theta0, ModelOptions{});
+  const BladeModel& model = *mm.model;
+  const auto h = solve_hover_full(model, f.c, HoverOptions{}, f.s.labels);
+  ASSERT_TRUE(h.hover.converged);
+  ResponseOptions ro;
+  ro.floquet = false;
+  ro.rtol_start = 1e-9;
+  ro.tolerance = 1e-11;
+  const auto p = solve_periodic(model, f.c, ro, f.s.labels);
+  ASSERT_TRUE(p.converged);
+  AugmentedFloquet r;
+  const double rtol = std::clamp(0.01 * p.history.back().norm, ro.rtol_min, p.history.back().rtol);
+  ASSERT_TRUE(augmented_floquet(model, f.c, p.y, p.H, ro, rtol, f.s.labels, r)) << r.failure;
+  ASSERT_EQ(r.structural.size(), h.structural.size());
+  for (const auto& e : h.structural) {
+    double best = 1e9;
+    for (const auto& g : r.structural) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
+    // CVODE tolerance 1e-10 on the transition matrix over one period.
+    EXPECT_LT(best, 1e-6) << "eigenvalue " << e.real << " " << e.imag << " (" << e.dominant << ")";
+  }
+  int resolved = 0;
+  for (const auto& g : r.aerodynamic) {
+    if (!g.resolved) continue;
+    ++resolved;
+    double best = 1e9;
+    for (const auto& e : h.aerodynamic) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
+    EXPECT_LT(best, 1e-5) << "aerodynamic exponent " << g.real << " station " << g.station;
+  }
+  EXPECT_GT(resolved, 40);
+}
