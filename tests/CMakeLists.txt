@@ -7,6 +7,9 @@ foreach(src ${HHC_TEST_SOURCES})
   if(name MATCHES "^test_derive" AND NOT TARGET hhc_derive_lib)
     continue()  # built with -DHHC_BUILD_DERIVE=OFF: no GiNaC front end to test
   endif()
+  if(name MATCHES "^test_verify" AND NOT TARGET hhc_verify_eval)
+    continue()  # built with -DHHC_BUILD_DERIVE=OFF: no hhc-verify
+  endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE hhc_runtime GTest::gtest GTest::gtest_main hhc_warnings)
   if(name MATCHES "^test_derive" AND TARGET hhc_derive_lib)
@@ -15,6 +18,9 @@ foreach(src ${HHC_TEST_SOURCES})
   if(name STREQUAL "test_fuzz_case")
     # It builds TOML itself: the shared toml++ like the case reader (runtime/src/case/toml_checked.hpp).
     target_link_libraries(${name} PRIVATE tomlplusplus::tomlplusplus)
+  endif()
+  if(name MATCHES "^test_verify")
+    target_link_libraries(${name} PRIVATE hhc_verify_eval)
   endif()
   target_compile_definitions(${name} PRIVATE HHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HHC_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

@@ -2,7 +2,9 @@
 //
 //   hhc-verify list [--json]
 //   hhc-verify eval KERNEL --input FILE.json
-//   hhc-verify jacobians|consistency|velocities|ordering|report-equations|fingerprints [--json] [--samples N] [--seed S] [--kernel K]
+//   hhc-verify jacobians|consistency|ordering [--json] [--samples N] [--seed S] [--tolerance T] [--kernel K]
+//   hhc-verify velocities [--json];  report-equations [--json] [--kernel K] [--terms] [--accept-open]
+//   hhc-verify fingerprints [--json] [--tolerance T] [--kernel K] [--update]
 //
 // Exit codes: 0 all checks passed; 1 a check failed (or an internal error); 2 bad input (unknown
 // kernel, malformed or incomplete JSON, unknown option). JSON goes to stdout, logs to stderr.
@@ -13,7 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "checks.hpp"
+#include "eval.hpp"
 #include "hhc_common/cleanup.hpp"
+#include "hhc_common/cli.hpp"
 #include "hhc_common/io.hpp"
 #include "hhc_common/read.hpp"
 #include "generated/kernels.hpp"
@@ -59,69 +63,23 @@ int cmd_list(bool as_json) {
 }
 
 int cmd_eval(const std::string& kernel, const std::string& file) {
-  const auto* k = hk::find_kernel(kernel);
-  if (!k) return bad_input("unknown kernel '" + kernel + "' (see `hhc-verify list`)");
+  if (!hk::find_kernel(kernel)) return bad_input("unknown kernel '" + kernel + "' (see `hhc-verify list`)");
   // A regular file of at most 1 MiB: a folder, FIFO or device is refused without blocking.
   std::string text;
   if (const auto expected = hhc::io::read_regular_file(file, hhc::io::kInputLimitBytes, &text))
     return bad_input("cannot read input file " + file + ": expected " + *expected);
-  json in;
-  try {
-    in = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return bad_input(file + ": malformed JSON: " + e.what());
-  } catch (const json::exception& e) {  // e.g. a number that overflows a double (1e400)
-    return bad_input(file + ": JSON that cannot be represented: " + e.what());
-  }
-  if (in.is_object() && in.contains("inputs")) {
-    for (const auto& [key, val] : in.items())
-      if (key != "inputs") return bad_input(file + ": unknown key '" + key + "' beside 'inputs'");
-    in = json(in["inputs"]);
-  }
-  if (!in.is_object()) return bad_input(file + ": expected a JSON object of named inputs");
-  std::vector<double> x(static_cast<std::size_t>(k->n_in));
-  for (int i = 0; i < k->n_in; ++i) {
-    const std::string n = k->in_names[i];
-    if (!in.contains(n)) return bad_input(file + ": missing key '" + n + "' (kernel " + kernel + " needs it)");
-    if (!in[n].is_number()) return bad_input(file + ": key '" + n + "': expected a number");
-    x[static_cast<std::size_t>(i)] = in[n].get<double>();
-    if (!std::isfinite(x[static_cast<std::size_t>(i)]))
-      return bad_input(file + ": key '" + n + "': expected a finite number");
-  }
-  for (const auto& [key, val] : in.items()) {
-    bool known = false;
-    for (int i = 0; i < k->n_in; ++i) known = known || key == k->in_names[i];
-    if (!known) return bad_input(file + ": unknown key '" + key + "' for kernel " + kernel);
-  }
-  std::vector<double> out(static_cast<std::size_t>(k->n_out)), jac(static_cast<std::size_t>(k->n_out * k->n_jac));
-  k->fn(x.data(), out.data(), jac.data());
-  json r;
-  r["kernel"] = k->name;
-  r["outputs"] = json::object();
-  for (int i = 0; i < k->n_out; ++i) r["outputs"][k->out_names[i]] = out[static_cast<std::size_t>(i)];
-  r["jacobian"] = json::object();
-  for (int i = 0; i < k->n_out; ++i) {
-    json row = json::object();
-    for (int j = 0; j < k->n_jac; ++j)
-      row[k->in_names[k->jac_cols[j]]] = jac[static_cast<std::size_t>(i * k->n_jac + j)];
-    r["jacobian"][k->out_names[i]] = row;
-  }
-  // An output that is not finite (the inputs are outside the kernel's domain, e.g. a zero radius in
-  // a denominator) would print as null: refused as bad input instead, naming the output.
-  for (int i = 0; i < k->n_out; ++i)
-    if (!std::isfinite(out[static_cast<std::size_t>(i)]))
-      return bad_input(file + ": the inputs are outside kernel " + kernel + "'s domain: output '" + k->out_names[i] +
-                       "' is " + std::to_string(out[static_cast<std::size_t>(i)]));
-  for (int i = 0; i < k->n_out; ++i)
-    for (int j = 0; j < k->n_jac; ++j)
-      if (!std::isfinite(jac[static_cast<std::size_t>(i * k->n_jac + j)]))
-        return bad_input(file + ": the inputs are outside kernel " + kernel + "'s domain: Jacobian entry d " +
-                         k->out_names[i] + " / d " + k->in_names[k->jac_cols[j]] + " is not finite");
-  std::cout << r.dump(2) << "\n";
+  const hhc::verify::EvalOutcome o = hhc::verify::eval_kernel_json(kernel, file, text);
+  if (o.exit_code != 0) return o.exit_code == 2 ? bad_input(o.error) : o.exit_code;
+  std::cout << o.output;
   return 0;
 }
 
-int report(const std::string& what, const std::vector<hhc::verify::Check>& checks, bool as_json) {
+int report(const std::string& what, const std::vector<hhc::verify::Check>& checks, bool as_json,
+           const std::string& only) {
+  // --kernel K for a check that has nothing to check in K: a request that cannot be honoured, not a
+  // failed check (it would otherwise be "FAILED (0 checks)", exit 1).
+  if (checks.empty() && !only.empty())
+    return bad_input("--kernel " + only + ": hhc-verify " + what + " has no check for this kernel");
   bool all = !checks.empty();
   json j;
   j["check"] = what;
@@ -171,20 +129,25 @@ int run(int argc, char** argv) {
   auto* eval = app.add_subcommand("eval", "evaluate one kernel and its Jacobian at named inputs");
   eval->add_option("KERNEL", kernel, "kernel name")->required();
   eval->add_option("--input", input, "JSON file of named inputs")->required();
-  auto add_common = [&](CLI::App* s) {
+  // Each check gets only the options it uses (an option a check would ignore is refused by the parser
+  // instead of silently doing nothing: velocities is symbolic, report-equations term by term).
+  enum Use { kSamples = 1, kSeed = 2, kTolerance = 4, kKernel = 8 };
+  auto add_common = [&](CLI::App* s, int use) {
     s->add_flag("--json", as_json, "JSON to stdout (keys: checks[] {name, passed, max_relative_error})");
-    s->add_option("--samples", opt.samples, "number of seeded random states per kernel")->check(CLI::PositiveNumber);
-    s->add_option("--seed", opt.seed, "random seed");
-    s->add_option("--tolerance", opt.tolerance, "override the check's tolerance (a finite number > 0)")
-        ->check(CLI::Validator(
-            [](std::string& in) {
-              double v = 0.0;
-              if (!CLI::detail::lexical_cast(in, v) || !std::isfinite(v) || !(v > 0.0))
-                return "a finite number > 0, got " + in;
-              return std::string();
-            },
-            "FINITE > 0"));
-    s->add_option("--kernel", opt.only, "check one kernel only");
+    if (use & kSamples)
+      s->add_option("--samples", opt.samples, "number of seeded random states per kernel")->check(CLI::PositiveNumber);
+    if (use & kSeed) s->add_option("--seed", opt.seed, "random seed");
+    if (use & kTolerance)
+      s->add_option("--tolerance", opt.tolerance, "override the check's tolerance (a finite number > 0)")
+          ->check(CLI::Validator(
+              [](std::string& in) {
+                double v = 0.0;
+                if (!CLI::detail::lexical_cast(in, v) || !std::isfinite(v) || !(v > 0.0))
+                  return "a finite number > 0, got " + in;
+                return std::string();
+              },
+              "FINITE > 0"));
+    if (use & kKernel) s->add_option("--kernel", opt.only, "check one kernel only");
   };
   auto* jac = app.add_subcommand("jacobians", "generated Jacobians vs Ceres numerical differentiation");
   auto* con = app.add_subcommand("consistency", "generated kernels vs GiNaC evaluation at 32 digits");
@@ -197,7 +160,14 @@ int run(int argc, char** argv) {
   auto* fpr = app.add_subcommand("fingerprints", "40-digit values of every derived expression vs verify/fingerprints/");
   bool update = false;
   fpr->add_flag("--update", update, "rewrite verify/fingerprints/ (commit it with the reason for the change)");
-  for (auto* s : {jac, con, vel, ord, req, fpr}) add_common(s);
+  const int all = kSamples | kSeed | kTolerance | kKernel;
+  for (auto* s : {jac, con, ord}) add_common(s, all);
+  add_common(vel, 0);
+  add_common(req, kKernel);
+  add_common(fpr, kTolerance | kKernel);
+  hhc::cli_rules::tidy(app);  // flags take no value; range messages in %g form (hhc_common/cli.hpp)
+  if (const auto unknown = hhc::cli_rules::unknown_subcommand(app, argc, argv)) return bad_input(*unknown);
+  if (const auto flag = hhc::cli_rules::flag_given_value(app, argc, argv)) return bad_input(*flag);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -208,12 +178,12 @@ int run(int argc, char** argv) {
   try {
     if (*list) return cmd_list(as_json);
     if (*eval) return cmd_eval(kernel, input);
-    if (*jac) return report("jacobians", hhc::verify::check_jacobians(opt), as_json);
-    if (*con) return report("consistency", hhc::verify::check_consistency(opt), as_json);
-    if (*vel) return report("velocities", hhc::verify::check_velocities(opt), as_json);
-    if (*ord) return report("ordering", hhc::verify::check_ordering(opt), as_json);
-    if (*req) return report("report-equations", hhc::verify::check_report_equations(opt), as_json);
-    if (*fpr) return report("fingerprints", hhc::verify::check_fingerprints(opt, update), as_json);
+    if (*jac) return report("jacobians", hhc::verify::check_jacobians(opt), as_json, opt.only);
+    if (*con) return report("consistency", hhc::verify::check_consistency(opt), as_json, opt.only);
+    if (*vel) return report("velocities", hhc::verify::check_velocities(opt), as_json, opt.only);
+    if (*ord) return report("ordering", hhc::verify::check_ordering(opt), as_json, opt.only);
+    if (*req) return report("report-equations", hhc::verify::check_report_equations(opt), as_json, opt.only);
+    if (*fpr) return report("fingerprints", hhc::verify::check_fingerprints(opt, update), as_json, opt.only);
   } catch (const hhc::io::WriteError& e) {
     std::cerr << "hhc-verify: error: " << e.what() << "\n";
     return e.exit_code();

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "hhc_common/cleanup.hpp"
+#include "hhc_common/cli.hpp"
 #include "hhc_common/fault.hpp"
 #include "hhc_common/io.hpp"
 #include "hhc_derive/emit.hpp"
@@ -153,6 +154,8 @@ int run(int argc, char** argv) {
   app.add_flag("--ordering-log", ordering_log,
                "also print, for every ordered kernel output, its leading order and the number of terms "
                "kept and dropped by the ordering scheme (docs/ordering.md), to stderr");
+  hhc::cli_rules::tidy(app);  // flags take no value: --check=2 is refused (hhc_common/cli.hpp)
+  if (const auto flag = hhc::cli_rules::flag_given_value(app, argc, argv)) return bad_input(*flag);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,7 +7,7 @@ Generates N command lines (deterministic seed) for hhcsim's subcommands: valid `
 random option sets (exit 0, --csv written, --json finite), and mutated lines for every subcommand --
 unknown options, missing values, wrong types, out-of-range numbers, NaN/inf, missing, empty,
 garbage, folder or bad-key case files, conflicting or repeated options, options of another
-subcommand. Only lines that are rejected before any solver runs are generated for the slow
+subcommand, a flag given a value (`--json=0`, which CLI11 would read as false). Only lines that are rejected before any solver runs are generated for the slow
 subcommands (hover, trim, response, hhc, hhc-open, run).
 
 Asserts for every line: no signal, no timeout; the exit code expected (2 for bad input, 0 for
@@ -71,6 +71,48 @@ OPTIONS = {
 REQUIRED = {"response": ["--mu"], "trim": ["--mu"], "hhc": ["--mu"], "hhc-open": ["--mu"], "run": ["--out"]}
 
 
+# Option pairs hhcsim refuses together (runtime/app/hhcsim.cpp `conflicts`): sub -> [(option, predicate of
+# the other options given as a dict name -> value or True)]. Valid base lines avoid them; the
+# "conflict" mutation adds one.
+CONFLICTS = {
+    "run": [("--mu", lambda g: "--quick" in g), ("--aero", lambda g: "--quick" in g)],
+    "response": [("--trim", lambda g: "--theta0-deg" in g)],
+    "hover": [("--trim", lambda g: "--theta0-deg" in g)],
+    "modes": [("--stations", lambda g: "--csv" not in g)],
+    "hhc": [("--step-iterations", lambda g: "--step-mu" not in g),
+            ("--lambda", lambda g: g.get("--controller", "fixed-gain") not in ("cautious", "dual")),
+            ("--mode", lambda g: g.get("--controller", "fixed-gain") in ("fixed-gain", "lms") and g["--mode"] != "local"),
+            ("--central-step", lambda g: g.get("--transfer", "increments") != "central")],
+    "hhc-open": [("--central-step", lambda g: g.get("--study", "transfer") != "transfer"),
+                 ("--exact", lambda g: g.get("--study", "transfer") != "transfer"),
+                 ("--load-step", lambda g: "--exact" not in g),
+                 ("--channel", lambda g: g.get("--study", "transfer") != "phase"),
+                 ("--phase-step", lambda g: g.get("--study", "transfer") != "phase")],
+}
+
+
+def given_options(args):
+    g, i = {}, 0
+    while i < len(args):
+        a = args[i]
+        if a.startswith("--"):
+            if "=" in a:
+                k, v = a.split("=", 1)
+                g[k] = v
+            elif i + 1 < len(args) and not args[i + 1].startswith("--"):
+                g[a] = args[i + 1]
+                i += 1
+            else:
+                g[a] = True
+        i += 1
+    return g
+
+
+def conflicting(sub, args):
+    g = given_options(args)
+    return [o for o, pred in CONFLICTS.get(sub, []) if o in g and pred(g)]
+
+
 class Line:
     def __init__(self, sub, args, expect, mention, outputs, what):
         self.sub, self.args, self.expect, self.mention, self.outputs, self.what = sub, args, expect, mention, outputs, what
@@ -124,12 +166,15 @@ class Generator:
         for o in self.r.sample(opts, self.r.randint(0, min(3, len(opts)))):
             spec = OPTIONS[sub][o]
             if spec[0] == "flag":
-                args.append(o)
+                new = [o]
             else:
                 v = self.valid_value(o, spec)
-                args += [o, v]
-                if spec[0] == "path":
-                    outputs.append(v)
+                new = [o, v]
+            if conflicting(sub, args + new):  # an option pair hhcsim refuses together: left out
+                continue
+            args += new
+            if spec[0] == "path":
+                outputs.append(new[1])
         return args, outputs
 
     def bad_value(self, name, spec):
@@ -156,7 +201,9 @@ class Generator:
         """Apply one fatal mutation; returns (args, expect, mention, what)."""
         r = self.r
         kinds = ["unknown_option", "missing_value", "bad_value", "bad_case", "extra_positional", "repeat_option",
-                 "foreign_option", "missing_required"]
+                 "foreign_option", "missing_required", "flag_value"]
+        if sub in CONFLICTS:
+            kinds.append("conflict")
         if sub in ("modes", "run"):
             kinds.append("bad_output")
         k = r.choice(kinds)
@@ -169,6 +216,27 @@ class Generator:
             i = args.index("--out")
             bad = self.cases[0]  # an existing regular file
             return args[:i] + ["--out", bad] + args[i + 2:], 2, "--out", "bad output --out file"
+        if k == "conflict":  # two options hhcsim refuses together: the message names the first
+            o, pred = r.choice(CONFLICTS[sub])
+            add = []
+            for cand in ([], ["--quick"], ["--theta0-deg", "5"]):
+                if cand and cand[0] not in OPTIONS[sub]:
+                    continue
+                g = given_options(args + add + cand + [o, "1"])
+                if pred(g):
+                    add = cand
+                    break
+            spec = OPTIONS[sub].get(o, ("float", 0.0, 0.9) if o == "--mu" else ("enum", ["unsteady"]))
+            val = [] if spec[0] == "flag" else [self.valid_value(o, spec) if o != "--mode" else "global"]
+            new = args + [a for a in add if a not in args] + [o] + val
+            if not conflicting(sub, new):
+                return self.mutate(sub, args, outputs)
+            return new, 2, conflicting(sub, new)[0], "conflict " + o
+        if k == "flag_value":  # a flag given a value (CLI11 would read --json=0 as false): refused
+            flags = [o for o, s in OPTIONS[sub].items() if s[0] == "flag"]
+            o = r.choice(flags)
+            v = r.choice(["0", "1", "false", "2", "yes", "", "abc"])
+            return args + [o + "=" + v], 2, o, "flag with a value " + o
         if k == "missing_required" and sub not in REQUIRED:
             k = "bad_value"
         if k in ("bad_value", "repeat_option") and not any(s[0] in ("int", "float", "enum") for s in OPTIONS[sub].values()):

@@ -131,6 +131,62 @@ def test_injected_write_failure():
     check(r.returncode == 1 and open(csv).read() == before, "previous file kept on failure")
 
 
+def run_file_size_limited(argv, limit, stdout=subprocess.PIPE, cwd=None):
+    """argv with `ulimit -f`: RLIMIT_FSIZE set in the child before exec and SIGXFSZ ignored, so that a
+    write past the limit fails with EFBIG (instead of the default SIGXFSZ killing the process)."""
+    import resource
+
+    def limited():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    e = dict(os.environ)
+    e.pop("HHC_TEST_FAULT", None)
+    return subprocess.run(argv, stdout=stdout, stderr=subprocess.PIPE, env=e, cwd=cwd, timeout=600,
+                          preexec_fn=limited)
+
+
+def test_file_size_limit():
+    work = fresh("fsize")
+    csv = os.path.join(work, "m.csv")
+    limit = 4096  # smaller than the CSV (2000 stations x 6 modes, 1.6 MB) and the largest generated file
+    argv = [HHCSIM, "modes", CASE, "--csv", csv, "--stations", "2000"]
+    # No file before: exit 1 with the system's reason, no file, no temporary, nothing on stdout.
+    r = run_file_size_limited(argv + ["--json"], limit)
+    check(r.returncode == 1 and b"File too large" in r.stderr, "modes --csv past ulimit -f: exit 1 with EFBIG's reason, "
+          "got %d %r" % (r.returncode, r.stderr[-300:]))
+    check(os.listdir(work) == [], "no partial file or temporary: %s" % os.listdir(work))
+    check(r.stdout == b"", "no JSON printed after the failed file")
+    # A previous file is kept whole.
+    check(run(argv).returncode == 0, "the rerun without the limit succeeds")
+    before = open(csv, "rb").read()
+    check(len(before) > limit, "the CSV is larger than the limit (%d bytes)" % len(before))
+    r = run_file_size_limited(argv[:-1] + ["3000"], limit)
+    check(r.returncode == 1 and open(csv, "rb").read() == before and temporaries(work) == [],
+          "previous CSV kept whole, no temporary: %d %s" % (r.returncode, os.listdir(work)))
+    # Standard output redirected to a file past the limit: exit 1 with the reason (what the shell's
+    # file holds is the tool's to flag, not to remove: it did not create it).
+    with open(os.path.join(work, "stdout.json"), "wb") as f:
+        r = run_file_size_limited([HHCSIM, "modes", CASE, "--json"], 1024, stdout=f)
+    check(r.returncode == 1 and b"cannot write standard output: File too large" in r.stderr,
+          "stdout past the limit: exit 1, got %d %r" % (r.returncode, r.stderr[-300:]))
+    # hhc-derive: every file is written to a temporary first; one failing leaves the folder unchanged.
+    out = os.path.join(work, "gen")
+    shutil.copytree(os.path.join(SRC, "generated"), out)
+    old = {f: open(os.path.join(out, f), "rb").read() for f in os.listdir(out)}
+    with open(os.path.join(out, "inertia.cpp"), "ab") as f:
+        f.write(b"// stale\n")
+    stale = open(os.path.join(out, "inertia.cpp"), "rb").read()
+    r = run_file_size_limited([DERIVE, "--out", out], limit)
+    check(r.returncode == 1 and b"File too large" in r.stderr, "hhc-derive past the limit: exit 1, got %d %r" %
+          (r.returncode, r.stderr[-300:]))
+    check(temporaries(out) == [] and open(os.path.join(out, "inertia.cpp"), "rb").read() == stale,
+          "output folder unchanged, no temporary: %s" % temporaries(out))
+    r = run([DERIVE, "--out", out])
+    check(r.returncode == 0 and temporaries(out) == [], "the rerun without the limit succeeds")
+    check({f: open(os.path.join(out, f), "rb").read() for f in os.listdir(out)} == old, "and regenerates every file")
+
+
 def test_signal_during_write():
     work = fresh("sigwrite")
     csv = os.path.join(work, "m.csv")
@@ -269,6 +325,97 @@ def test_structure_range_cli():
         check(r.returncode == 2 and b"blade.properties.torsion_stiffness" in r.stderr and b"at most 1000 /rev" in r.stderr,
               "%s: torsion 1e10 refused with exit 2: %d %r" % (sub[0], r.returncode, r.stderr[-300:]))
         check(r.stdout == b"", "no result printed")
+
+
+# Options that conflict are refused (exit 2) naming the option and what it conflicts with, before any
+# file is read or written; a flag given a value is refused naming the flag.
+def test_option_conflicts():
+    import re
+    work = fresh("conflicts")
+    out = os.path.join(work, "run_out")
+    csv = os.path.join(work, "x.csv")
+    lines = [
+        (["run", CASE, "--out", out, "--quick", "--mu", "0.2"], "--mu", "--quick"),
+        (["run", CASE, "--out", out, "--quick", "--aero", "unsteady"], "--aero", "--quick"),
+        (["response", CASE, "--mu", "0.1", "--trim", "flap", "--theta0-deg", "8"], "--trim", "--theta0-deg"),
+        (["hover", CASE, "--trim", "full", "--theta0-deg", "8"], "--trim", "--theta0-deg"),
+        (["modes", CASE, "--stations", "5"], "--stations", "--csv"),
+        (["hhc", CASE, "--mu", "0.3", "--step-iterations", "3", "--csv", csv], "--step-iterations", "--step-mu"),
+        (["hhc", CASE, "--mu", "0.3", "--lambda", "2"], "--lambda", "--controller"),
+        (["hhc", CASE, "--mu", "0.3", "--controller", "deterministic", "--lambda", "2"], "--lambda", "--controller"),
+        (["hhc", CASE, "--mu", "0.3", "--controller", "lms", "--mode", "global"], "--mode", "--controller"),
+        (["hhc", CASE, "--mu", "0.3", "--central-step", "0.5"], "--central-step", "--transfer"),
+        (["hhc-open", CASE, "--mu", "0.3", "--study", "phase", "--exact"], "--exact", "--study"),
+        (["hhc-open", CASE, "--mu", "0.3", "--load-step", "0.1"], "--load-step", "--exact"),
+        (["hhc-open", CASE, "--mu", "0.3", "--channel", "1"], "--channel", "--study"),
+        (["hhc-open", CASE, "--mu", "0.3", "--study", "linearity", "--phase-step", "10"], "--phase-step", "--study"),
+        (["hhc-open", CASE, "--mu", "0.3", "--study", "phase", "--central-step", "0.5"], "--central-step", "--study"),
+    ]
+    for argv, opt, other in lines:
+        r = run([HHCSIM] + argv)
+        err = r.stderr.decode()
+        check(r.returncode == 2, "%s: exit 2, got %d: %s" % (" ".join(argv[2:]), r.returncode, err[-300:]))
+        check(re.search(re.escape(opt) + r":.*" + re.escape(other), err), "%s: names %s and %s: %s" % (argv[0], opt, other, err))
+        check(r.stdout == b"" and not os.path.exists(out) and not os.path.exists(csv), "nothing written: %s" % os.listdir(work))
+    # The accepted combinations still run their parser path (rejected later only by their own checks).
+    for argv in [["hhc", CASE, "--mu", "0.3", "--controller", "fixed-gain", "--mode", "local", "--iterations", "0",
+                  "--harmonics", "1", "--bogus"]]:
+        r = run([HHCSIM] + argv)
+        check(r.returncode == 2 and b"--bogus" in r.stderr, "a parse error is reported before conflicts")
+    # Flags take no value (CLI11 would read --json=0 as false and --check=2 as true).
+    for tool, argv, flag in [(HHCSIM, ["modes", CASE, "--json=0"], "--json"), (DERIVE, ["--check=2"], "--check"),
+                             (VERIFY, ["list", "--json=false"], "--json"), (HHCSIM, ["run", CASE, "--out", out, "--quick=no"], "--quick")]:
+        r = run([tool] + argv)
+        check(r.returncode == 2 and (flag + ": a flag takes no value").encode() in r.stderr,
+              "%s: exit 2 naming %s: %d %r" % (" ".join(argv), flag, r.returncode, r.stderr))
+    check(run([HHCSIM, "modes", CASE, "--json=true"]).returncode == 0, "--flag=true is accepted")
+
+
+# Range messages give the bounds and the value in %g form: never the 310 digits of DBL_MAX.
+def test_range_messages():
+    import re
+    lines = [
+        ([HHCSIM, "response", CASE, "--mu", "0.1", "--tolerance", "-1"], "--tolerance: expected a number > 0, got -1"),
+        ([HHCSIM, "hhc", CASE, "--mu", "0.1", "--controller", "cautious", "--lambda", "0"], "--lambda: expected a number > 0, got 0"),
+        ([HHCSIM, "hhc", CASE, "--mu", "0.1", "--max-amplitude-deg", "-1e-300"], "--max-amplitude-deg: expected a number >= 0, got -1e-300"),
+        ([HHCSIM, "response", CASE, "--mu", "1e300"], "--mu: expected a number in [0, 1], got 1e300"),
+        ([HHCSIM, "modes", CASE, "--csv", "x.csv", "--stations", "1"], "--stations: expected an integer in [2, 10001], got 1"),
+        ([HHCSIM, "run", CASE, "--out", "o", "--hhc-mu", "2"], "--hhc-mu: expected a number in [0, 0.99], got 2"),
+        ([VERIFY, "jacobians", "--samples", "0"], "--samples: expected a number > 0, got 0"),
+        ([VERIFY, "jacobians", "--tolerance", "-1"], "--tolerance: a finite number > 0, got -1"),
+    ]
+    for argv, expected in lines:
+        r = run(argv, cwd=WORK)
+        err = r.stderr.decode()
+        check(r.returncode == 2 and expected in err, "%s: exit 2 with %r, got %d %r" % (" ".join(argv[1:]), expected, r.returncode, err))
+        check(not re.search(r"[0-9]{20}", err), "a number of 20 or more digits in: " + err)
+
+
+# A large discretization is warned on stderr with the estimated cost before anything runs; the
+# report's cases are not (stdout, and so the golden files, unchanged).
+def test_cost_warning():
+    work = fresh("cost")
+    text = open(CASE).read()
+    def case(elements, modes):
+        p = os.path.join(work, "e%dm%d.toml" % (elements, modes))
+        open(p, "w").write(text.replace("elements = 5 ", "elements = %d " % elements).replace("modes = 6 ", "modes = %d " % modes))
+        return p
+    big = case(20, 48)
+    # Each line fails fast after the warning (a check of the command itself), so nothing long runs.
+    for argv, what in [(["response", big, "--mu", "0.3", "--lambda", "0.03"], "for the periodic response"),
+                       (["hhc", big, "--mu", "0.3", "--noise-scale", "bogus"], "per periodic response"),
+                       (["run", big, "--out", CASE, "--quick", "--no-plots"], "per periodic response")]:
+        r = run([HHCSIM] + argv)
+        err = r.stderr.decode()
+        check(r.returncode == 2, "%s: exit 2 from its own check, got %d: %s" % (argv[0], r.returncode, err[-300:]))
+        check(("hhcsim %s: warning: large discretization (20 elements, 48 modes)" % argv[0]) in err and what in err
+              and "docs/cases.md" in err, "%s: the cost warning: %s" % (argv[0], err))
+    r = run([HHCSIM, "modes", case(150, 6), "--elements", "150", "--collective-deg", "nan"])
+    check(r.returncode == 2 and b"warning" not in r.stderr, "a refused option: no warning, nothing run")
+    for argv in [["modes", CASE], ["response", CASE, "--mu", "0.3", "--theta0-deg", "8", "--aero", "quasisteady"],
+                 ["modes", case(40, 6)]]:
+        r = run([HHCSIM] + argv)
+        check(r.returncode == 0 and b"warning: large" not in r.stderr, "%s: no cost warning: %r" % (argv, r.stderr[-300:]))
 
 
 if __name__ == "__main__":
