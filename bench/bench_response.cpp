@@ -12,6 +12,7 @@
 #include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/augmented.hpp"
+#include "hhc/response/harmonic_balance.hpp"
 #include "hhc/response/periodic.hpp"
 #include "hhc/structure/modes.hpp"
 
@@ -82,6 +83,55 @@ void BM_ResponseFloquet_FrozenH_GaussPerElement(benchmark::State& s) {
 void BM_ResponseFloquet_FD(benchmark::State& s) { response_floquet(s, response::JacobianMode::fd, 65); }
 void BM_ResponseFloquet_Analytic_NoTable(benchmark::State& s) { response_floquet(s, response::JacobianMode::analytic, 0); }
 
+// Harmonic balance (Newton on the harmonics, Magnus Floquet) against quasilinearization, the same
+// case, controls and harmonics; and the growth of both with modes (range 0), harmonics (range 1) and
+// finite elements (range 2). Counter `floor_ms`: the kernel work alone (model evaluations x the time
+// of one evaluation with Jacobians, measured in BM_Evaluate), filled by scripts reading the output.
+void solver_scaling(benchmark::State& state, response::PeriodicSolver solver) {
+  const auto& f = fixture();
+  const int modes = static_cast<int>(state.range(0)), nh = static_cast<int>(state.range(1)),
+            elements = static_cast<int>(state.range(2));
+  const auto ms = structure::compute_modes(f.b, elements, modes, 8 * kDeg);
+  response::ModelOptions mo;
+  mo.aero = response::AeroModel::unsteady;
+  response::BladeModel model(f.c, f.b, ms, mo);
+  response::ResponseOptions ro;
+  ro.harmonics = nh;
+  ro.solver = solver;
+  const auto labels = response::mode_labels(ms);
+  int iterations = 0;
+  long evaluations = 0;
+  for (auto _ : state) {
+    auto r = response::solve_periodic(model, f.ctl(), ro, labels);
+    if (!r.converged) state.SkipWithError("response did not converge");
+    iterations = r.iterations;
+    evaluations = r.model_evaluations + r.rhs_evaluations;
+    benchmark::DoNotOptimize(r.floquet.data());
+  }
+  state.counters["iterations"] = iterations;
+  state.counters["linearizations"] = static_cast<double>(evaluations);
+}
+void BM_Response_HarmonicBalance(benchmark::State& s) { solver_scaling(s, response::PeriodicSolver::harmonic_balance); }
+void BM_Response_Quasilinearization(benchmark::State& s) { solver_scaling(s, response::PeriodicSolver::quasilinearization); }
+
+// One model evaluation with the Jacobians and the parameter Jacobians (what a collocation point of the
+// harmonic balance costs), and without (a residual only).
+void BM_Evaluate(benchmark::State& state) {
+  const auto& f = fixture();
+  response::ModelOptions mo;
+  response::BladeModel model(f.c, f.b, f.modes, mo);
+  const int m = model.modes();
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(m, 0.01), yd = y, ydd = y;
+  const std::vector<double> H(model.stations().size(), 0.01);
+  response::Evaluation ev;
+  response::ParameterJacobians pj;
+  const bool jac = state.range(0) != 0;
+  for (auto _ : state) {
+    model.evaluate(y, yd, ydd, 0.7, f.ctl(), H, jac, ev, 0.0, jac ? &pj : nullptr);
+    benchmark::DoNotOptimize(ev.R.data());
+  }
+}
+
 void BM_HubLoads(benchmark::State& state) {
   const auto& f = fixture();
   const auto s = f.rotor.response(f.ctl(), response::ModelOptions{}, response::ResponseOptions{});
@@ -99,5 +149,21 @@ BENCHMARK(BM_ResponseFloquet_Full_GaussPerElement)->Arg(4)->Arg(8)->Arg(12)->Uni
 BENCHMARK(BM_ResponseFloquet_FrozenH_GaussPerElement)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ResponseFloquet_FD)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_Analytic_NoTable)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+// {modes, harmonics, elements}: the point (6, 5, case's 5) first, then one parameter varied.
+#define HHC_SCALING(B)                                                                                       \
+  BENCHMARK(B)                                                                                              \
+      ->Args({6, 5, 5})                                                                                     \
+      ->Args({3, 5, 5})                                                                                     \
+      ->Args({9, 5, 5})                                                                                     \
+      ->Args({12, 5, 5})                                                                                    \
+      ->Args({6, 3, 5})                                                                                     \
+      ->Args({6, 8, 5})                                                                                     \
+      ->Args({6, 10, 5})                                                                                    \
+      ->Args({6, 5, 10})                                                                                    \
+      ->Args({6, 5, 20})                                                                                    \
+      ->Unit(benchmark::kMillisecond)
+HHC_SCALING(BM_Response_HarmonicBalance);
+HHC_SCALING(BM_Response_Quasilinearization);
+BENCHMARK(BM_Evaluate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HubLoads)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -43,6 +43,7 @@ struct SimOptions {
   bool verbose = false;
   std::string trim = "full";  // flap | full: used when no controls are given
   std::string hub_quadrature = "eom";  // eom (the stations of the equations of motion) | report16
+  std::string solver = "quasilinearization";  // | harmonic-balance (docs/response.md)
 };
 
 void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
@@ -75,7 +76,10 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
     s->add_option("--tolerance", o.tolerance, "N_c of Eqn 3.38 (norm) or DELTA in percent (sum)")
         ->check(CLI::PositiveNumber);
     s->add_option("--harmonics", o.harmonics, "harmonics of the response (default: the case's)")->check(CLI::Range(1, 30));
-    s->add_option("--max-iterations", o.max_iterations, "quasilinearization iterations")->check(CLI::Range(1, 1000));
+    s->add_option("--max-iterations", o.max_iterations, "quasilinearization or Newton iterations")->check(CLI::Range(1, 1000));
+    s->add_option("--solver", o.solver,
+                  "periodic solver: quasilinearization (the report's, section 3.4) | harmonic-balance (Newton on the harmonics)")
+        ->check(CLI::IsMember({"quasilinearization", "harmonic-balance"}));
     s->add_option("--tabulate", o.tabulate, "azimuths per period at which B(psi), f(psi) are tabulated (0: none)")
         ->check(CLI::Range(0, 4001));
     s->add_flag("--timing", o.timing, "add timing.{total_s, jacobian_s} to the JSON");
@@ -312,6 +316,8 @@ int run_response(const SimOptions& o) {
   ro.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
   ro.tabulate = o.tabulate;
   ro.verbose = o.verbose;
+  ro.solver = o.solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance
+                                             : response::PeriodicSolver::quasilinearization;
   const bool full = full_linearization(o);
   const auto rs = b.rotor->response(b.controls, model_options(o), ro, nullptr,
                                     full ? response::Linearization::full : response::Linearization::frozen_H);
@@ -329,7 +335,8 @@ int run_response(const SimOptions& o) {
   if (!r.converged) {
     j["converged"] = false;
     j["diagnostics"] = {{"residual_history", norms}, {"failure", r.failure}, {"iterations", r.iterations},
-                        {"last_iterate", {{"label", "last quasilinearization iterate, NOT a converged solution"},
+                        {"last_iterate", {{"label", "last " + std::string(o.solver == "harmonic-balance" ? "Newton" : "quasilinearization") +
+                                                     " iterate, NOT a converged solution"},
                                           {"harmonics_rows_modes", r.y.c.rows()}}}};
     std::cout << j.dump(2) << "\n";
     std::cerr << "hhcsim response: did not converge: " << r.failure << "\n";

@@ -357,6 +357,7 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
   if (pj) {
     pj->R_theta = Eigen::MatrixXd::Zero(m_, 3);
     pj->R_H = Eigen::MatrixXd::Zero(m_, ns_total);
+    pj->R_TS = Eigen::MatrixXd::Zero(m_, 2);
     pj->Q_y = Eigen::MatrixXd::Zero(ns_total, m_);
     pj->Q_yd = Eigen::MatrixXd::Zero(ns_total, m_);
     pj->Q_ydd = Eigen::MatrixXd::Zero(ns_total, m_);
@@ -499,6 +500,9 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
           if (j == ka.h_col && opt_.aero == AeroModel::unsteady)
             for (int i = 0; i < 6; ++i)
               pj->R_H.col(static_cast<Eigen::Index>(n)) += coef_a.col(i) * ca.jac[static_cast<std::size_t>(i * nj + j)];
+          if ((loc == P_HTS || loc == P_QTS) && opt_.aero == AeroModel::typical_section)
+            for (int i = 0; i < 6; ++i)
+              pj->R_TS.col(loc - P_HTS) += coef_a.col(i) * ca.jac[static_cast<std::size_t>(i * nj + j)];
         }
       }
     }

@@ -10,6 +10,7 @@
 
 #include "hhc/constants.hpp"
 #include "hhc/response/cvode.hpp"
+#include "hhc/response/harmonic_balance.hpp"
 #include "hhc/response/unsteady.hpp"
 
 namespace hhc::response {
@@ -27,6 +28,10 @@ std::vector<double> station_values(const FourierSeries* s, double psi) {
 }
 
 }  // namespace
+
+const char* to_string(PeriodicSolver s) {
+  return s == PeriodicSolver::harmonic_balance ? "harmonic-balance" : "quasilinearization";
+}
 
 std::vector<std::string> mode_labels(const structure::ModeSet& modes) {
   std::vector<std::string> l;
@@ -217,6 +222,8 @@ void downwash(const BladeModel& model, const Controls& c, const FourierSeries& y
 ResponseResult solve_periodic(const BladeModel& model, const Controls& controls, const ResponseOptions& opt,
                               const std::vector<std::string>& labels, const FourierSeries* initial,
                               const std::vector<double>& weights) {
+  if (opt.solver == PeriodicSolver::harmonic_balance)
+    return solve_harmonic_balance(model, controls, opt, labels, initial, weights);
   const auto t_start = Clock::now();
   const int m = model.modes(), n = 2 * m, nh = opt.harmonics, N = std::max(opt.azimuth_samples, 2 * nh + 2);
   ResponseResult res;

@@ -89,6 +89,8 @@ struct ParameterJacobians {
   // Unsteady model: dR/dH_n of the H value each station's loads use (m x stations; with the H
   // predictor this is the derivative with respect to H_f, and dR/dQ_f = -h_predictor R_H).
   Eigen::MatrixXd R_H;
+  // Typical-section model: dR/d(H_TS, Q_TS) of the two values every station's loads use (m x 2).
+  Eigen::MatrixXd R_TS;
   // Unsteady model: the 3/4-chord downwash of each station (which drives the augmented states):
   // dQ_n/dy, dQ_n/dy*, dQ_n/dy** (stations x m) and dQ_n/d(theta_G, theta_G_d, theta_G_dd) (stations x 3).
   Eigen::MatrixXd Q_y, Q_yd, Q_ydd, Q_theta;

@@ -19,6 +19,10 @@ namespace hhc::response {
 
 enum class JacobianMode { analytic, fd };
 enum class Convergence { norm, sum };
+// quasilinearization: the report's iteration (section 3.4, this file); harmonic_balance: Newton on
+// the Fourier coefficients (harmonic_balance.hpp).
+enum class PeriodicSolver { quasilinearization, harmonic_balance };
+const char* to_string(PeriodicSolver s);
 
 struct ResponseOptions {
   int harmonics = 5;           // NH (section 3.4.1)
@@ -37,6 +41,12 @@ struct ResponseOptions {
   // Within an iteration the unsteady loads use H_f + h_predictor (Q - Q_f) (the same fixed point
   // as frozen H, faster convergence); Floquet always uses the frozen-H linearization.
   double h_predictor = 0.5;
+  PeriodicSolver solver = PeriodicSolver::quasilinearization;
+  // Harmonic balance: collocation azimuths per period (> 2 NH; 0: default_collocation_points(NH)),
+  // and the bound on the Richardson error estimate of the Magnus monodromy (floquet_integrator.hpp),
+  // relative to its largest entry, for the Floquet exponents.
+  int collocation = 0;
+  double floquet_tolerance = 1e-8;
   bool verbose = false;
 };
 
@@ -48,9 +58,10 @@ struct FloquetExponent {
 };
 
 struct IterationRecord {
-  double norm = 0.0;  // Eqn 3.38
+  double norm = 0.0;  // Eqn 3.38: change of the harmonic magnitudes from the previous iterate
   double sum_change_percent = 0.0;  // Eqn 3.36
-  double rtol = 0.0;
+  double rtol = 0.0;  // quasilinearization: CVODE relative tolerance of the iteration
+  double residual = 0.0;  // harmonic balance: max |harmonic of R| before the Newton step
 };
 
 struct ResponseResult {
@@ -65,6 +76,9 @@ struct ResponseResult {
   std::vector<FloquetExponent> floquet;
   double time_total_s = 0.0, time_jacobian_s = 0.0;
   long rhs_evaluations = 0;
+  long model_evaluations = 0;      // BladeModel::evaluate calls (harmonic balance)
+  int floquet_steps = 0;           // Magnus steps of the accepted monodromy (harmonic balance)
+  double floquet_error_estimate = 0.0;
   std::string failure;             // why it did not converge
 };
 

@@ -1,0 +1,61 @@
+// Monodromy matrix of a linear periodic system x' = A(psi) x by a structured fixed-step integrator:
+// the fourth-order Magnus method (two Gauss points per step, Omega = h/2 (A1 + A2) + sqrt(3)/12 h^2
+// [A2, A1], Phi <- exp(Omega) Phi), with the number of uniform steps chosen from an error estimate:
+// the period is integrated with N and 2N steps; the Richardson estimate |Phi_2N - Phi_N| / 15 (the
+// method's error is c h^4 + O(h^6)) relative to |Phi_2N| must be below the tolerance, else N is
+// raised to the value the h^4 law predicts for half the tolerance (at least doubled) and the pair
+// recomputed. The extrapolation Phi_2N + (Phi_2N - Phi_N) / 15 (order 6) is returned, so the estimate
+// bounds its error from above.
+// Used for the Floquet exponents of the harmonic-balance solver (section 3.4.1's Eqn 3.34) and for
+// any larger linear periodic system (e.g. with the aerodynamic states), given as a callable A(psi)
+// or as a table of samples (PeriodicMatrix). docs/response.md describes it.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <functional>
+#include <vector>
+
+namespace hhc::response {
+
+// A periodic matrix function of azimuth stored as a trigonometric series, from N uniform samples
+// over [0, 2 pi) (N odd: trigonometric interpolation through every sample).
+class PeriodicMatrix {
+ public:
+  PeriodicMatrix() = default;
+  // samples[j] = A(2 pi j / N), all of the same size.
+  static PeriodicMatrix from_samples(const std::vector<Eigen::MatrixXd>& samples);
+  // A(psi) by the series (cosines and sines by recurrence).
+  void eval(double psi, Eigen::MatrixXd& A) const;
+  const Eigen::MatrixXd& mean() const { return c_.front(); }
+  int harmonics() const { return static_cast<int>((c_.size() - 1) / 2); }
+  Eigen::Index rows() const { return c_.empty() ? 0 : c_.front().rows(); }
+  Eigen::Index cols() const { return c_.empty() ? 0 : c_.front().cols(); }
+
+ private:
+  std::vector<Eigen::MatrixXd> c_;  // a0, a1, b1, a2, b2, ...
+};
+
+struct MonodromyOptions {
+  double period = 2.0 * M_PI;
+  // Relative error bound on the monodromy (max-abs entry norm): the Richardson estimate must be below it.
+  double tolerance = 1e-8;
+  int initial_steps = 16;     // first N
+  int max_steps = 1 << 15;    // refuse to go further (the result is then flagged not converged)
+};
+
+struct MonodromyInfo {
+  int steps = 0;              // steps of the finer integration of the accepted pair (N, 2N)
+  double error_estimate = 0;  // Richardson estimate of its relative error (the extrapolation's is smaller)
+  long evaluations = 0;       // calls of A
+  bool converged = false;     // error_estimate <= tolerance within max_steps
+};
+
+// Phi(period) of x' = A(psi) x, Phi(0) = I. A(psi, out) fills the n x n matrix at psi.
+Eigen::MatrixXd monodromy_magnus4(const std::function<void(double, Eigen::MatrixXd&)>& A, int n,
+                                  const MonodromyOptions& options = {}, MonodromyInfo* info = nullptr);
+// The same for a tabulated A.
+Eigen::MatrixXd monodromy_magnus4(const PeriodicMatrix& A, const MonodromyOptions& options = {},
+                                  MonodromyInfo* info = nullptr);
+
+}  // namespace hhc::response

@@ -1,0 +1,29 @@
+// Forward flight: the periodic response by harmonic balance (an alternative to the report's
+// quasilinearization of periodic.hpp, same equations, same truncation to NH harmonics).
+//
+// Unknowns: the Fourier coefficients Y (m x (2 NH + 1)) of the generalized coordinates. At Nc uniform
+// collocation azimuths psi_j the residual R(y, y*, y**; psi_j) of BladeModel::evaluate is sampled and
+// projected on the constant and the NH harmonics (discrete Fourier transform: the Galerkin equations
+// with Nc-point quadrature). The unsteady quantity H of each station is a function of Y through the
+// downwash Q: its Nc samples are fitted with NH harmonics and filtered by the augmented-state transfer
+// H/Q of Eqns 4.56-4.66 (h_over_q; the typical section uses the same at its station, and Q_TS the fit
+// of the downwash). Newton with the analytic Jacobian: dR/dY from R_y, R_y*, R_y** at each azimuth,
+// plus dR/dH dH/dY through the parameter Jacobians (R_H, R_TS and Q_y, Q_y*, Q_y**), so that the
+// convergence is quadratic. Floquet exponents from the frozen-H linearization about the converged
+// response (as the quasilinearization's), its monodromy by the Magnus integrator of
+// floquet_integrator.hpp on the tabulated B(psi). docs/response.md describes both solvers.
+#pragma once
+
+#include "hhc/response/periodic.hpp"
+
+namespace hhc::response {
+
+// Called by solve_periodic when options.solver == PeriodicSolver::harmonic_balance.
+ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& controls, const ResponseOptions& options,
+                                      const std::vector<std::string>& labels, const FourierSeries* initial = nullptr,
+                                      const std::vector<double>& weights = {});
+
+// Collocation azimuths used for NH harmonics when options.collocation is 0.
+int default_collocation_points(int harmonics);
+
+}  // namespace hhc::response

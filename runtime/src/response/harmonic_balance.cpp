@@ -1,0 +1,280 @@
+#include "hhc/response/harmonic_balance.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <iostream>
+#include <string>
+
+#include "hhc/response/floquet_integrator.hpp"
+#include "hhc/response/unsteady.hpp"
+
+namespace hhc::response {
+
+int default_collocation_points(int harmonics) { return std::max(16, 3 * harmonics + 1); }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+
+// Trigonometric matrices of the collocation: E(c, j) = basis function c at psi_j (c = 0: 1,
+// 2h - 1: cos h psi, 2h: sin h psi), E1 and E2 its first and second psi derivatives, D the discrete
+// Fourier projection (D E^T = I for Nc > 2 NH).
+struct Basis {
+  int nh = 0, nc = 0, N = 0;
+  Eigen::MatrixXd E, E1, E2, D;
+  Basis(int nh_, int N_) : nh(nh_), nc(2 * nh_ + 1), N(N_), E(nc, N_), E1(nc, N_), E2(nc, N_), D(nc, N_) {
+    for (int j = 0; j < N; ++j) {
+      const double psi = 2 * M_PI * j / N;
+      E(0, j) = 1.0, E1(0, j) = 0.0, E2(0, j) = 0.0;
+      for (int h = 1; h <= nh; ++h) {
+        const double c = std::cos(h * psi), s = std::sin(h * psi), dh = h;
+        E(2 * h - 1, j) = c, E(2 * h, j) = s;
+        E1(2 * h - 1, j) = -dh * s, E1(2 * h, j) = dh * c;
+        E2(2 * h - 1, j) = -dh * dh * c, E2(2 * h, j) = -dh * dh * s;
+      }
+    }
+    D = E * (2.0 / N);
+    D.row(0) = E.row(0) / N;
+  }
+};
+
+// The harmonic map Q -> H of the augmented states at k = U_y0''/bR (Eqns 4.56-4.66), on the
+// coefficients [a0, a_c1, a_s1, ...]: the same as h_from_q.
+Eigen::MatrixXd h_operator(int nh, double k) {
+  Eigen::MatrixXd Hop = Eigen::MatrixXd::Zero(2 * nh + 1, 2 * nh + 1);
+  Hop(0, 0) = 0.5;  // Eqn 4.64
+  for (int n = 1; n <= nh; ++n) {
+    const std::complex<double> t = h_over_q(n, k);
+    // q = a - i b, h = t q: H_c = Re h, H_s = -Im h.
+    Hop(2 * n - 1, 2 * n - 1) = t.real();
+    Hop(2 * n - 1, 2 * n) = t.imag();
+    Hop(2 * n, 2 * n - 1) = -t.imag();
+    Hop(2 * n, 2 * n) = t.real();
+  }
+  return Hop;
+}
+
+}  // namespace
+
+ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& controls, const ResponseOptions& opt,
+                                      const std::vector<std::string>& labels, const FourierSeries* initial,
+                                      const std::vector<double>& weights) {
+  const auto t_start = Clock::now();
+  const int m = model.modes(), nh = opt.harmonics, nc = 2 * nh + 1;
+  const int N = opt.collocation > 0 ? opt.collocation : default_collocation_points(nh);
+  ResponseResult res;
+  if (N <= 2 * nh) {
+    res.failure = "harmonic balance needs more than 2 NH collocation azimuths (" + std::to_string(N) + " for NH = " +
+                  std::to_string(nh) + ")";
+    return res;
+  }
+  const Basis B(nh, N);
+  const AeroModel aero = model.options().aero;
+  const bool aerodynamics = model.options().aerodynamics;
+  const bool unsteady = aero == AeroModel::unsteady && aerodynamics;
+  const bool ts_model = aero == AeroModel::typical_section && aerodynamics;
+  const int ns = static_cast<int>(model.stations().size());
+  const int ts = model.typical_station();
+  auto k_of = [&](int s) { return (model.stations()[static_cast<std::size_t>(s)].x0 + model.e1()) / model.bR(); };
+  // Collocation-to-collocation maps: H_s(psi_j) = sum_k W_s(j, k) Q_s(psi_k); Q_TS = Wq Q_ts (the fit).
+  std::vector<Eigen::MatrixXd> W;
+  Eigen::MatrixXd Wq;
+  if (unsteady)
+    for (int s = 0; s < ns; ++s) W.push_back(B.E.transpose() * h_operator(nh, k_of(s)) * B.D);
+  if (ts_model) {
+    W.push_back(B.E.transpose() * h_operator(nh, k_of(ts)) * B.D);
+    Wq = B.E.transpose() * B.D;
+  }
+  const int nH = unsteady ? ns : ts_model ? 2 : 0;  // rows of the H samples
+
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(m, nc);
+  if (initial && initial->rows() == m && initial->harmonics() == nh) Y = initial->c;
+  Eigen::MatrixXd Hold = Eigen::MatrixXd::Zero(nH, N);  // H used by the evaluation at each azimuth
+  if (ts_model) Hold.row(1).setOnes();                  // Q_TS = 1: no lift deficiency before the first pass
+  bool h_initialized = false;
+
+  const int nx = m * nc;
+  Eigen::MatrixXd Rs(m, N), Qs(std::max(ns, 1), N), J(nx, nx), Mj(m, nx), Hstar(nH, N);
+  std::vector<Eigen::MatrixXd> Ry(N), Ryd(N), Rydd(N), RH(N);
+  std::vector<Eigen::MatrixXd> Qy(N), Qyd(N), Qydd(N);
+  Evaluation ev;
+  ParameterJacobians pj;
+  Eigen::VectorXd y, yd, ydd;
+  std::vector<double> Hv;
+  double jac_time = 0.0;
+  auto magnitudes = [&](const Eigen::MatrixXd& c) { return FourierSeries{c}.magnitudes(); };
+
+  // One pass over the collocation azimuths at Y with the H samples Hold.
+  auto pass = [&](bool jac) {
+    const auto t0 = Clock::now();
+    for (int j = 0; j < N; ++j) {
+      const double psi = 2 * M_PI * j / N;
+      y.noalias() = Y * B.E.col(j);
+      yd.noalias() = Y * B.E1.col(j);
+      ydd.noalias() = Y * B.E2.col(j);
+      Hv.assign(Hold.col(j).data(), Hold.col(j).data() + nH);
+      model.evaluate(y, yd, ydd, psi, controls, Hv, jac, ev, 0.0, jac ? &pj : nullptr);
+      ++res.model_evaluations;
+      Rs.col(j) = ev.R;
+      for (int s = 0; s < ns; ++s) Qs(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
+      if (!jac) continue;
+      Ry[static_cast<std::size_t>(j)] = ev.R_y;
+      Ryd[static_cast<std::size_t>(j)] = ev.R_yd;
+      Rydd[static_cast<std::size_t>(j)] = ev.R_ydd;
+      RH[static_cast<std::size_t>(j)] = unsteady ? pj.R_H : ts_model ? pj.R_TS : Eigen::MatrixXd();
+      Qy[static_cast<std::size_t>(j)] = pj.Q_y;
+      Qyd[static_cast<std::size_t>(j)] = pj.Q_yd;
+      Qydd[static_cast<std::size_t>(j)] = pj.Q_ydd;
+    }
+    jac_time += seconds(t0);
+  };
+  // H samples implied by the Q samples of the last pass.
+  auto implied_h = [&]() {
+    if (unsteady)
+      for (int s = 0; s < ns; ++s) Hstar.row(s) = Qs.row(s) * W[static_cast<std::size_t>(s)].transpose();
+    if (ts_model) {
+      Hstar.row(0) = Qs.row(ts) * W[0].transpose();
+      Hstar.row(1) = Qs.row(ts) * Wq.transpose();
+    }
+  };
+
+  double prev_residual = -1.0;
+  for (int it = 1; it <= opt.max_iterations; ++it) {
+    if (nH > 0 && !h_initialized) {
+      // H consistent with the starting Y before the first Newton step.
+      pass(false);
+      implied_h();
+      Hold = Hstar;
+      h_initialized = true;
+    }
+    pass(true);
+    implied_h();
+    // Residual with the H implied by this Y (the loads are affine in H for the unsteady model, so the
+    // correction is exact there; for the typical section it is the first-order term, and Hold equals
+    // the implied H at convergence either way).
+    Eigen::MatrixXd Rt = Rs;
+    if (nH > 0)
+      for (int j = 0; j < N; ++j) Rt.col(j) += RH[static_cast<std::size_t>(j)] * (Hstar.col(j) - Hold.col(j));
+    const Eigen::MatrixXd Rc = Rt * B.D.transpose();  // m x nc: the harmonic balance equations
+    const double residual = Rc.cwiseAbs().maxCoeff();
+    // Jacobian d Rc / d Y, Y vectorized column-major (x[k + m c] = Y(k, c)).
+    J.setZero();
+    // dH/dY at each azimuth: per H row, N x nx.
+    std::vector<Eigen::MatrixXd> dH(static_cast<std::size_t>(nH));
+    if (nH > 0) {
+      const int qrows = unsteady ? ns : 1;
+      for (int r = 0; r < qrows; ++r) {
+        const int s = unsteady ? r : ts;
+        Eigen::MatrixXd Z(N, nx);  // d Q_s(psi_k) / dY
+        for (int k = 0; k < N; ++k)
+          for (int c = 0; c < nc; ++c)
+            Z.block(k, c * m, 1, m) = Qy[static_cast<std::size_t>(k)].row(s) * B.E(c, k) +
+                                      Qyd[static_cast<std::size_t>(k)].row(s) * B.E1(c, k) +
+                                      Qydd[static_cast<std::size_t>(k)].row(s) * B.E2(c, k);
+        if (unsteady) {
+          dH[static_cast<std::size_t>(s)].noalias() = W[static_cast<std::size_t>(s)] * Z;
+        } else {
+          dH[0].noalias() = W[0] * Z;
+          dH[1].noalias() = Wq * Z;
+        }
+      }
+    }
+    for (int j = 0; j < N; ++j) {
+      for (int c = 0; c < nc; ++c)
+        Mj.middleCols(c * m, m) = Ry[static_cast<std::size_t>(j)] * B.E(c, j) + Ryd[static_cast<std::size_t>(j)] * B.E1(c, j) +
+                                  Rydd[static_cast<std::size_t>(j)] * B.E2(c, j);
+      for (int r = 0; r < nH; ++r) Mj.noalias() += RH[static_cast<std::size_t>(j)].col(r) * dH[static_cast<std::size_t>(r)].row(j);
+      for (int c = 0; c < nc; ++c) J.middleRows(c * m, m) += B.D(c, j) * Mj;
+    }
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
+    const Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(Rc.data(), nx);
+    const Eigen::VectorXd dx = lu.solve(rhs);
+    const Eigen::MatrixXd dY = Eigen::Map<const Eigen::MatrixXd>(dx.data(), m, nc);
+    IterationRecord rec;
+    rec.residual = residual;
+    const Eigen::MatrixXd M1 = magnitudes(Y);
+    Y += dY;
+    const Eigen::MatrixXd M2 = magnitudes(Y);
+    rec.norm = (M2 - M1).norm();  // Eqn 3.38, between successive Newton iterates
+    const double S1 = M1.sum(), S2 = M2.sum();
+    rec.sum_change_percent = S2 != 0.0 ? std::fabs((S2 - S1) / S2) * 100 : std::fabs(S2 - S1) * 100;
+    res.history.push_back(rec);
+    res.iterations = it;
+    // The H samples at the new Y to first order (exact to O(dY^2): quadratic convergence).
+    if (nH > 0)
+      for (int r = 0; r < nH; ++r) Hold.row(r) = Hstar.row(r) + (dH[static_cast<std::size_t>(r)] * dx).transpose();
+    if (opt.verbose)
+      std::cerr << "  Newton iteration " << it << ": residual " << residual << ", norm " << rec.norm << ", sum change "
+                << rec.sum_change_percent << " %\n";
+    if (!std::isfinite(rec.norm) || !Y.allFinite()) {
+      res.failure = "iterate is not finite";
+      break;
+    }
+    prev_residual = residual;
+    const bool conv = opt.convergence == Convergence::norm ? rec.norm < opt.tolerance : rec.sum_change_percent < opt.delta;
+    if (conv) {
+      res.converged = true;
+      break;
+    }
+  }
+  (void)prev_residual;
+  if (!res.converged && res.failure.empty())
+    res.failure = "no convergence in " + std::to_string(opt.max_iterations) + " Newton iterations";
+  res.y = FourierSeries{Y};
+  // The unsteady quantities of the converged response: Q fitted from the Nc samples, H by the
+  // augmented-state filter (what the equations used).
+  if (nH > 0) {
+    pass(false);
+    const FourierSeries Qf{Qs.topRows(ns) * B.D.transpose()};
+    res.Q = Qf;
+    if (unsteady) {
+      Eigen::VectorXd k(ns);
+      for (int s = 0; s < ns; ++s) k(s) = k_of(s);
+      res.H = h_from_q(Qf, k);
+    } else if (ts_model) {
+      FourierSeries qts{Qf.c.row(ts)};
+      Eigen::VectorXd kk(1);
+      kk(0) = k_of(ts);
+      const FourierSeries hts = h_from_q(qts, kk);
+      res.H_TS = FourierSeries{Eigen::MatrixXd(2, nc)};
+      res.H_TS.c.row(0) = hts.c.row(0);
+      res.H_TS.c.row(1) = qts.c.row(0);
+    }
+  }
+  if (res.converged && opt.floquet) {
+    // Frozen-H linearization q* = B(psi) q + f about the converged response (as the
+    // quasilinearization's Floquet analysis), tabulated at opt.tabulate azimuths, monodromy by Magnus 4.
+    const int NT = std::max(opt.tabulate, 4 * nh + 1) | 1;
+    std::vector<Eigen::MatrixXd> samples(static_cast<std::size_t>(NT));
+    Eigen::VectorXd f;
+    const auto t0 = Clock::now();
+    for (int j = 0; j < NT; ++j) {
+      linearize(model, controls, res.y, &res.H, &res.H_TS, 2 * M_PI * j / NT, opt.jacobian, opt.fd_step,
+                samples[static_cast<std::size_t>(j)], f);
+      ++res.rhs_evaluations;
+    }
+    jac_time += seconds(t0);
+    const PeriodicMatrix Bt = PeriodicMatrix::from_samples(samples);
+    MonodromyOptions mo;
+    mo.tolerance = opt.floquet_tolerance;
+    MonodromyInfo info;
+    res.transition = monodromy_magnus4(Bt, mo, &info);
+    res.floquet_steps = info.steps;
+    res.floquet_error_estimate = info.error_estimate;
+    if (!info.converged) {
+      res.converged = false;
+      res.failure = "Floquet monodromy: Magnus error estimate " + std::to_string(info.error_estimate) + " above " +
+                    std::to_string(mo.tolerance) + " at " + std::to_string(info.steps) + " steps";
+    } else {
+      res.floquet = floquet_exponents(res.transition, Bt.mean(), labels, weights);
+    }
+  }
+  res.time_jacobian_s = jac_time;
+  res.time_total_s = seconds(t_start);
+  return res;
+}
+
+}  // namespace hhc::response
