@@ -91,14 +91,14 @@ void solver_scaling(benchmark::State& state, response::PeriodicSolver solver) {
   const auto& f = fixture();
   const int modes = static_cast<int>(state.range(0)), nh = static_cast<int>(state.range(1)),
             elements = static_cast<int>(state.range(2));
-  const auto ms = structure::compute_modes(f.b, elements, modes, 8 * kDeg);
   response::ModelOptions mo;
   mo.aero = response::AeroModel::unsteady;
-  response::BladeModel model(f.c, f.b, ms, mo);
+  const auto mm = f.rotor.model(8 * kDeg, mo, elements, modes);
+  const response::BladeModel& model = *mm.model;
   response::ResponseOptions ro;
   ro.harmonics = nh;
   ro.solver = solver;
-  const auto labels = response::mode_labels(ms);
+  const auto& labels = mm.labels;
   int iterations = 0;
   long evaluations = 0;
   for (auto _ : state) {
@@ -118,8 +118,8 @@ void BM_Response_Quasilinearization(benchmark::State& s) { solver_scaling(s, res
 // harmonic balance costs), and without (a residual only).
 void BM_Evaluate(benchmark::State& state) {
   const auto& f = fixture();
-  response::ModelOptions mo;
-  response::BladeModel model(f.c, f.b, f.modes, mo);
+  const auto mm = f.rotor.model(8 * kDeg, response::ModelOptions{});
+  const response::BladeModel& model = *mm.model;
   const int m = model.modes();
   Eigen::VectorXd y = Eigen::VectorXd::Constant(m, 0.01), yd = y, ydd = y;
   const std::vector<double> H(model.stations().size(), 0.01);

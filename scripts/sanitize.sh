@@ -35,10 +35,12 @@ status=0
 # Kept within CI's budget (docs/robustness.md, section Sanitizers, "CI budget"): the case fuzzer runs
 # 2,000 of its 20,000 default mutations here (the same generator and oracle; the Release stage runs
 # all 20,000), and the two finite-difference checks of the exact HHC sensitivities, which repeat the
-# code of HhcSensitivity.ParameterJacobians* (run here) on more harmonics, are left to the Release stage.
+# code of HhcSensitivity.ParameterJacobians* (run here) on more harmonics, are left to the Release stage,
+# and so are the two harmonic-balance vs quasilinearization sweeps over the cases (52 s in Release; the
+# same Newton code runs here in HarmonicBalance.ConvergesQuadratically and ...FailsCleanly).
 export HHC_FUZZ_ITERATIONS=${HHC_FUZZ_ITERATIONS:-2000}
 ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE 'long|golden' \
-  -E '^HhcSensitivity\.ExactTransferMatchesCentralDifferences' || status=$?
+  -E '^HhcSensitivity\.ExactTransferMatchesCentralDifferences|^HarmonicBalance\.ConvergesTo|^HarmonicBalance\.ConvergesForQuasisteady' || status=$?
 
 reports=$(find "$LOGS" -type f | sort)
 if [ -n "$reports" ]; then

@@ -23,6 +23,7 @@
 #include <complex>
 #include <cstdio>
 
+#include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/floquet_integrator.hpp"
 #include "hhc/response/harmonic_balance.hpp"
@@ -33,7 +34,7 @@ using namespace hhc::response;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using hhc::kDeg;
 
 struct Compared {
   double dy_rel = 0.0;       // max |dY| / max |Y|
@@ -75,7 +76,8 @@ Compared compare(const std::string& case_name, double mu, AeroModel aero, int nh
   auto s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/" + case_name + ".toml", 8 * kDeg);
   ModelOptions mo;
   mo.aero = aero;
-  BladeModel model(s.c, s.blade, s.modes, mo);
+  const auto mm = s.rotor->model(8 * kDeg, mo);
+  const BladeModel& model = *mm.model;
   Controls c;
   c.mu = mu, c.theta0 = 8 * kDeg, c.theta1s = -5 * kDeg * mu / 0.3, c.theta1c = 1.5 * kDeg * mu / 0.3, c.lambda = 0.02;
   c.hhc_frequency = s.c.rotor.blades;
@@ -130,16 +132,39 @@ TEST(HarmonicBalance, ConvergesToQuasilinearizationOnAllCases) {
 }
 
 // The other aerodynamic models (their H dependence goes through other parameter Jacobians).
+// OH-6A with the typical section is left out: it does not converge (next test, docs/response.md).
 TEST(HarmonicBalance, ConvergesForQuasisteadyAndTypicalSection) {
-  for (AeroModel a : {AeroModel::quasisteady, AeroModel::typical_section})
-    for (const char* name : {"soft_inplane", "oh6a"}) check_convergence(name, 0.3, a);
+  for (const char* name : {"soft_inplane", "oh6a"}) check_convergence(name, 0.3, AeroModel::quasisteady);
+  check_convergence("soft_inplane", 0.3, AeroModel::typical_section);
+}
+
+// A known limitation, pinned so that it is seen when it changes: for the typical section the H
+// correction of a Newton step is only first order (the loads are not affine in H_TS, Q_TS), and on
+// the OH-6A at mu 0.3 from Y = 0 the steps stall at a residual of about 0.015 even with
+// backtracking. The solver must say so (converged false, a failure message, finite harmonics),
+// never diverge to a non-finite or astronomically large iterate.
+TEST(HarmonicBalance, TypicalSectionOh6aFailsCleanly) {
+  auto s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/oh6a.toml", 8 * kDeg);
+  ModelOptions mo;
+  mo.aero = AeroModel::typical_section;
+  const auto mm = s.rotor->model(8 * kDeg, mo);
+  Controls c;
+  c.mu = 0.3, c.theta0 = 8 * kDeg, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
+  ResponseOptions hb;
+  hb.solver = PeriodicSolver::harmonic_balance;
+  const auto r = solve_periodic(*mm.model, c, hb, mm.labels, nullptr, mm.weights);
+  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.failure.empty());
+  ASSERT_TRUE(r.y.c.allFinite());
+  EXPECT_LT(r.y.c.cwiseAbs().maxCoeff(), 10.0);  // without backtracking: 1e16 and more
 }
 
 // Newton with the exact Jacobian (including dH/dY) converges quadratically: once the residual is
 // small, each step squares it (the ratio log r_{k+1} / log r_k is near 2).
 TEST(HarmonicBalance, ConvergesQuadratically) {
   auto s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml", 8 * kDeg);
-  BladeModel model(s.c, s.blade, s.modes, ModelOptions{});
+  const auto mm = s.rotor->model(8 * kDeg, ModelOptions{});
+  const BladeModel& model = *mm.model;
   Controls c;
   c.mu = 0.3, c.theta0 = 8 * kDeg, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
   ResponseOptions hb;
@@ -213,7 +238,8 @@ Eigen::MatrixXd cvode_monodromy(const PeriodicMatrix& A, double rtol) {
 TEST(FloquetIntegrator, MagnusMatchesTightCvode) {
   for (const char* name : {"soft_inplane", "hingeless_offset5", "oh6a"}) {
     auto s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/" + name + ".toml", 8 * kDeg);
-    BladeModel model(s.c, s.blade, s.modes, ModelOptions{});
+    const auto mm = s.rotor->model(8 * kDeg, ModelOptions{});
+  const BladeModel& model = *mm.model;
     Controls c;
     c.mu = 0.3, c.theta0 = 8 * kDeg, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
     ResponseOptions hb;

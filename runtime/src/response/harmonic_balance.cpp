@@ -141,7 +141,16 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
     }
   };
 
-  double prev_residual = -1.0;
+  // Backtracking (lazy, so a good Newton step costs nothing extra): the residual of an iterate is
+  // known only at the next Jacobian pass; when it is not finite or larger than the residual before
+  // the step, the step is taken back and retried at half the length (at most kHalvings times).
+  // Without it the first full step from Y = 0 diverged on the typical-section OH-6A (residual 0.019 ->
+  // 4e12). A rejected step is not an iteration (nor in the history) but uses up one of the
+  // max_iterations Jacobian passes (its model evaluations are counted).
+  constexpr int kHalvings = 20;
+  double prev_residual = -1.0, alpha = 1.0;
+  int halvings = 0;
+  Eigen::MatrixXd Y_prev, dY_prev, Hstar_prev, dHdx_prev;  // the last step, for taking it back
   for (int it = 1; it <= opt.max_iterations; ++it) {
     if (nH > 0 && !h_initialized) {
       // H consistent with the starting Y before the first Newton step.
@@ -160,6 +169,23 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
       for (int j = 0; j < N; ++j) Rt.col(j) += RH[static_cast<std::size_t>(j)] * (Hstar.col(j) - Hold.col(j));
     const Eigen::MatrixXd Rc = Rt * B.D.transpose();  // m x nc: the harmonic balance equations
     const double residual = Rc.cwiseAbs().maxCoeff();
+    if (prev_residual >= 0.0 && !(residual <= prev_residual) && residual > 1e-13) {
+      if (halvings == kHalvings) {
+        res.failure = "harmonic balance: no decrease of the residual along the Newton step (" +
+                      std::to_string(kHalvings) + " halvings)";
+        break;
+      }
+      ++halvings;
+      alpha *= 0.5;
+      Y = Y_prev + alpha * dY_prev;
+      if (nH > 0) Hold = Hstar_prev + alpha * dHdx_prev;
+      if (opt.verbose)
+        std::cerr << "  Newton iteration " << it << ": residual " << residual << " above " << prev_residual
+                  << ", step taken back and halved (length " << alpha << ")\n";
+      continue;
+    }
+    alpha = 1.0;
+    halvings = 0;
     // Jacobian d Rc / d Y, Y vectorized column-major (x[k + m c] = Y(k, c)).
     J.setZero();
     // dH/dY at each azimuth: per H row, N x nx.
@@ -196,16 +222,22 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
     IterationRecord rec;
     rec.residual = residual;
     const Eigen::MatrixXd M1 = magnitudes(Y);
+    Y_prev = Y;
+    dY_prev = dY;
     Y += dY;
     const Eigen::MatrixXd M2 = magnitudes(Y);
     rec.norm = (M2 - M1).norm();  // Eqn 3.38, between successive Newton iterates
     const double S1 = M1.sum(), S2 = M2.sum();
     rec.sum_change_percent = S2 != 0.0 ? std::fabs((S2 - S1) / S2) * 100 : std::fabs(S2 - S1) * 100;
     res.history.push_back(rec);
-    res.iterations = it;
+    ++res.iterations;
     // The H samples at the new Y to first order (exact to O(dY^2): quadratic convergence).
-    if (nH > 0)
-      for (int r = 0; r < nH; ++r) Hold.row(r) = Hstar.row(r) + (dH[static_cast<std::size_t>(r)] * dx).transpose();
+    if (nH > 0) {
+      Hstar_prev = Hstar;
+      dHdx_prev.resize(nH, N);
+      for (int r = 0; r < nH; ++r) dHdx_prev.row(r) = (dH[static_cast<std::size_t>(r)] * dx).transpose();
+      Hold = Hstar + dHdx_prev;
+    }
     if (opt.verbose)
       std::cerr << "  Newton iteration " << it << ": residual " << residual << ", norm " << rec.norm << ", sum change "
                 << rec.sum_change_percent << " %\n";
@@ -222,7 +254,7 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
   }
   (void)prev_residual;
   if (!res.converged && res.failure.empty())
-    res.failure = "no convergence in " + std::to_string(opt.max_iterations) + " Newton iterations";
+    res.failure = "no convergence in " + std::to_string(opt.max_iterations) + " Newton passes";
   res.y = FourierSeries{Y};
   // The unsteady quantities of the converged response: Q fitted from the Nc samples, H by the
   // augmented-state filter (what the equations used).

@@ -47,6 +47,7 @@ struct BoundKernel {
   int n_in = 0, n_out = 0, n_jac = 0;
   std::vector<int> slot_of_input, local_of_col, theta_of_col;
   int h_col = -1;  // Jacobian column of H (unsteady aerodynamics), -1 if the kernel does not take H
+  int hts_col = -1, qts_col = -1;  // Jacobian columns of H_TS and Q_TS (typical section), -1 if absent
 };
 
 }  // namespace detail
@@ -135,6 +136,8 @@ const Bound& bound() {
       r.local_of_col.push_back(local_of(s));
       r.theta_of_col.push_back(theta_of(s));
       if (s == Symbol::H) r.h_col = j;
+      if (s == Symbol::H_TS) r.hts_col = j;
+      if (s == Symbol::Q_TS) r.qts_col = j;
     }
     return r;
   }();
@@ -500,9 +503,9 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
           if (j == ka.h_col && opt_.aero == AeroModel::unsteady)
             for (int i = 0; i < 6; ++i)
               pj->R_H.col(static_cast<Eigen::Index>(n)) += coef_a.col(i) * ca.jac[static_cast<std::size_t>(i * nj + j)];
-          if ((loc == P_HTS || loc == P_QTS) && opt_.aero == AeroModel::typical_section)
+          if ((j == ka.hts_col || j == ka.qts_col) && opt_.aero == AeroModel::typical_section)
             for (int i = 0; i < 6; ++i)
-              pj->R_TS.col(loc - P_HTS) += coef_a.col(i) * ca.jac[static_cast<std::size_t>(i * nj + j)];
+              pj->R_TS.col(j == ka.hts_col ? 0 : 1) += coef_a.col(i) * ca.jac[static_cast<std::size_t>(i * nj + j)];
         }
       }
     }
