@@ -31,12 +31,13 @@ const Fixture& fixture() {
   return f;
 }
 
-void full_trim(benchmark::State& state, response::AeroModel aero) {
+void full_trim(benchmark::State& state, response::AeroModel aero, trim::TrimModel tm) {
   const auto& f = fixture();
-  trim::FullTrimOptions o;  // the CLI's: reduced model 2 elements, 4 modes, 2 harmonics, tolerance 1e-6
+  trim::FullTrimOptions o;  // the CLI's: tolerance 1e-6, inner 1e-9
   o.model.aero = aero;
-  int evaluations = 0;
-  double residual = 0.0;
+  o.trim_model = tm;
+  int evaluations = 0, accelerator = 0;
+  double residual = 0.0, accel_s = 0.0, reported_s = 0.0;
   for (auto _ : state) {
     const auto r = f.rotor.full_trim(0.3, o);
     if (!r.converged) {
@@ -44,15 +45,26 @@ void full_trim(benchmark::State& state, response::AeroModel aero) {
       return;
     }
     evaluations = r.response_evaluations;
+    accelerator = r.accelerator_evaluations;
     residual = r.residual_norm;
+    accel_s = r.time_accelerator_s, reported_s = r.time_reported_s;
     benchmark::DoNotOptimize(r.x.theta0);
   }
   state.counters["responses"] = evaluations;
+  state.counters["accelerator"] = accelerator;
+  state.counters["accel_s"] = accel_s;
+  state.counters["reported_s"] = reported_s;
   state.counters["residual"] = residual;
 }
 
-void BM_FullTrim_Quasisteady(benchmark::State& s) { full_trim(s, response::AeroModel::quasisteady); }
-void BM_FullTrim_Unsteady(benchmark::State& s) { full_trim(s, response::AeroModel::unsteady); }
+void BM_FullTrim_Quasisteady(benchmark::State& s) {
+  full_trim(s, response::AeroModel::quasisteady, trim::TrimModel::reported);
+}
+void BM_FullTrim_Unsteady(benchmark::State& s) { full_trim(s, response::AeroModel::unsteady, trim::TrimModel::reported); }
+void BM_ReducedTrim_Quasisteady(benchmark::State& s) {
+  full_trim(s, response::AeroModel::quasisteady, trim::TrimModel::reduced);
+}
+void BM_ReducedTrim_Unsteady(benchmark::State& s) { full_trim(s, response::AeroModel::unsteady, trim::TrimModel::reduced); }
 
 void BM_CaseSetup(benchmark::State& state) {
   const std::string path = case_path();
@@ -67,5 +79,7 @@ void BM_CaseSetup(benchmark::State& state) {
 
 BENCHMARK(BM_FullTrim_Quasisteady)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_FullTrim_Unsteady)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_ReducedTrim_Quasisteady)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_ReducedTrim_Unsteady)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_CaseSetup)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK_MAIN();

@@ -842,7 +842,8 @@ def v_ch8t(J, V, R, figs, figdir):
 
 
 def v_ch8(J, V, R, figs, figdir):
-    chans = [("collective", "collective"), ("lateral_C", "lateral (C)"), ("longitudinal_S", "longitudinal (S)")]
+    # Channels by harmonic; the report's words are labels: sin psi "lateral", cos psi "longitudinal".
+    chans = [("theta_0", "collective"), ("theta_c", "cos psi (longitudinal)"), ("theta_s", "sin psi (lateral)")]
     mins = {}
     rows90, rowsf = [], []
     fig, ax = plt.subplots(2, 3, figsize=(14, 7.5))
@@ -892,7 +893,7 @@ def v_ch8(J, V, R, figs, figdir):
     def vmin(a, ck):
         m = mins.get((a, ck, "vertical_shear"))
         return None if m is None else m[1]
-    for ck, key in (("collective", "v_coll"), ("lateral_C", "v_lat"), ("longitudinal_S", "v_long")):
+    for ck, key in (("theta_0", "v_coll"), ("theta_s", "v_lat"), ("theta_c", "v_long")):
         q, u = vmin("quasisteady", ck), vmin("unsteady", ck)
         if q is None or u is None:
             V["ch8." + key] = "n/a"
@@ -1203,7 +1204,7 @@ def v_ch11(J, V, R, figs, figdir):
         fig, ax = plt.subplots(1, 3, figsize=(15, 4))
         mins = {}
         below_all = {}
-        for c_i, (ck, cl) in enumerate((("collective", "collective"), ("lateral_C", "lateral (C)"), ("longitudinal_S", "longitudinal (S)"))):
+        for c_i, (ck, cl) in enumerate((("theta_0", "collective"), ("theta_c", "cos psi (longitudinal)"), ("theta_s", "sin psi (lateral)"))):
             pts = d["channels"][ck]
             ph = [p["phase_deg"] for p in pts]
             for L in SHEARS:
@@ -1220,14 +1221,14 @@ def v_ch11(J, V, R, figs, figdir):
             ax[c_i].legend(fontsize=7)
         fig.suptitle("11.3 (Figs. 11.3-11.5): OH-6A, mu = 0.253, unsteady, full trim: hub shears vs HHC phase (10-deg steps)")
         save(fig, os.path.join(figdir, "ch11_oh6a_phase.png"), figs)
-        rows.append(f"| lateral input: phase of minimum lateral shear | {R['oh_phase_lat_min']['value']} deg (11.3) | "
-                    f"{mins[('lateral_C', 'lateral_shear')][0]:.0f} deg ({mins[('lateral_C', 'lateral_shear')][1]:.0f} %) | phase convention (see text) |")
-        rows.append(f"| lateral input: phase of minimum vertical shear | {R['oh_phase_vert_min']['value']} deg (11.3) | "
-                    f"{mins[('lateral_C', 'vertical_shear')][0]:.0f} deg ({mins[('lateral_C', 'vertical_shear')][1]:.0f} %) | |")
-        sep_ours = abs((mins[('lateral_C', 'lateral_shear')][0] - mins[('lateral_C', 'vertical_shear')][0] + 180) % 360 - 180)
+        rows.append(f"| lateral (sin psi, theta_s) input: phase of minimum lateral shear | {R['oh_phase_lat_min']['value']} deg (11.3) | "
+                    f"{mins[('theta_s', 'lateral_shear')][0]:.0f} deg ({mins[('theta_s', 'lateral_shear')][1]:.0f} %) | phase convention (see text) |")
+        rows.append(f"| lateral (sin psi, theta_s) input: phase of minimum vertical shear | {R['oh_phase_vert_min']['value']} deg (11.3) | "
+                    f"{mins[('theta_s', 'vertical_shear')][0]:.0f} deg ({mins[('theta_s', 'vertical_shear')][1]:.0f} %) | |")
+        sep_ours = abs((mins[('theta_s', 'lateral_shear')][0] - mins[('theta_s', 'vertical_shear')][0] + 180) % 360 - 180)
         rows.append(f"| separation of the two minima (convention-free) | {abs(R['oh_phase_lat_min']['value'] - R['oh_phase_vert_min']['value'])} deg | {sep_ours:.0f} deg | |")
-        rows.append(f"| collective input: lowest vertical shear | above baseline at every phase (11.3) | {mins[('collective', 'vertical_shear')][1]:.0f} % at {mins[('collective', 'vertical_shear')][0]:.0f} deg | |")
-        rows.append(f"| phases reducing all three shears: lateral; longitudinal | exist for both (11.3) | {below_all['lateral_C']}; {below_all['longitudinal_S']} | |")
+        rows.append(f"| collective input: lowest vertical shear | above baseline at every phase (11.3) | {mins[('theta_0', 'vertical_shear')][1]:.0f} % at {mins[('theta_0', 'vertical_shear')][0]:.0f} deg | |")
+        rows.append(f"| phases reducing all three shears: lateral; longitudinal | exist for both (11.3) | {below_all['theta_s']}; {below_all['theta_c']} | |")
         rows.append(f"| baseline vertical / mean in-plane shear | {R['oh_vert_over_inplane']['value']} (11.3) | "
                     f"{pp(base, 'vertical_shear') / (0.5 * (pp(base, 'lateral_shear') + pp(base, 'longitudinal_shear'))):.2f} | |")
         V["ch11.sep"] = f"{sep_ours:.0f}"

@@ -393,16 +393,28 @@ def section_trim(R):
     ex = "bench_trim"
     lines = ["## Trim", "",
              "`bench/bench_trim.cpp`: `hhcsim trim cases/soft_inplane.toml --mu 0.3 [--aero quasisteady]` with the",
-             "CLI defaults: the full propulsive trim (section 3.3.3; Powell hybrid over the reduced model of",
-             "3.3.3.3: 2 elements, 4 modes, 2 harmonics; residual 1e-6 of C_W) from the default start. Case setup:",
+             "CLI defaults: the full propulsive trim (section 3.3.3) converged on the reported model (5 elements,",
+             "6 modes, 5 harmonics; every residual < 1e-6 of C_W), accelerated by a reduced model (Powell start",
+             "and first Broyden Jacobian, docs/trim.md); and the report's reduced trim model alone",
+             "(`--trim-model reduced`: 2 elements, 4 modes, 2 harmonics). Case setup:",
              "`load_case` + `apply_frequency_targets`, done once per command.", "",
-             "| benchmark | CPU | wall | responses per trim |", "|---|---:|---:|---:|"]
+             "| benchmark | CPU | wall | responses per trim (accelerator) | accelerator / reported stage, s |",
+             "|---|---:|---:|---:|---:|"]
     for name, what in [("BM_FullTrim_Quasisteady", "full trim, mu = 0.3, quasisteady"),
                        ("BM_FullTrim_Unsteady", "full trim, mu = 0.3, unsteady"),
+                       ("BM_ReducedTrim_Quasisteady", "reduced trim model, mu = 0.3, quasisteady"),
+                       ("BM_ReducedTrim_Unsteady", "reduced trim model, mu = 0.3, unsteady"),
                        ("BM_CaseSetup", "case setup (read + frequency targets)")]:
         st = R.get(ex, name)
+        if st is None and name.startswith("BM_ReducedTrim"):
+            continue  # recorded before the reduced-trim benchmarks existed
         n = st.counter("responses") if st else None
-        lines.append(f"| {what} | {fstat(st)} | {fstat(st, 'wall')} | {'' if n is None else f'{n:.0f}'} |")
+        acc = st.counter("accelerator") if st else None
+        a_s = st.counter("accel_s") if st else None
+        r_s = st.counter("reported_s") if st else None
+        resp = "" if n is None else f"{n:.0f}" + ("" if not acc else f" ({acc:.0f})")
+        stage = "" if a_s is None or r_s is None else f"{a_s:.2f} / {r_s:.2f}"
+        lines.append(f"| {what} | {fstat(st)} | {fstat(st, 'wall')} | {resp} | {stage} |")
     return lines + [""]
 
 

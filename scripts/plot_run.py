@@ -7,6 +7,8 @@ Writes (each through a temporary name, renamed when complete):
   DIR/trim.png       theta0, theta1s, theta1c (deg), lambda, alpha (deg) vs mu, full and flap trim
   DIR/stability.png  Floquet real parts (per rev) vs mu, one series per generalized coordinate
   DIR/hubloads.png   N_b/rev peak-to-peak of the six hub loads (/ I_b), C_T and C_P vs mu
+  DIR/hub_history.png  hub-load time history at the HHC advance ratio (DIR/hub_history.csv): the six fixed-frame
+                     hub loads and the rotating root loads of one blade vs psi, per aerodynamic model
   DIR/phase.png      peak-to-peak shears (% of baseline) vs HHC phase, per channel (section 8.2)
   DIR/linearity.png  N_b/rev shear harmonics vs theta_cc from -1/3 to 3 deg (section 8.3)
   DIR/loops.png      closed loops: shears (% of baseline) and HHC angles vs iteration (chapter IX)
@@ -103,10 +105,46 @@ def plot_hubloads(folder):
     save(fig, folder, "hubloads.png")
 
 
+ROOT = ["axial_shear", "chordwise_shear", "vertical_shear", "feathering_moment", "flapping_moment", "lagging_moment"]
+
+
+def plot_hub_history(folder):
+    path = os.path.join(folder, "hub_history.csv")
+    if not os.path.exists(path):
+        return
+    rs = rows(folder, "hub_history.csv")
+    if not rs:
+        return
+    fig, ax = plt.subplots(2, 3, figsize=(14, 7), sharex=True)
+    for aero, ls in zip(sorted({r["aero"] for r in rs}), ["-", "--"]):
+        s = [r for r in rs if r["aero"] == aero]
+        ps = [float(r["psi_deg"]) for r in s]
+        for k in range(3):
+            a = ax[0, k]
+            for name, col in ((HUB[k], "C0"), (HUB[k + 3], "C1")):
+                a.plot(ps, [float(r["hub_" + name]) for r in s], ls, color=col, label=f"{name.replace('_', ' ')} ({aero})")
+            a.set_title(f"hub: {HUB[k].replace('_', ' ')}, {HUB[k + 3].replace('_', ' ')}", fontsize=9)
+            b = ax[1, k]
+            for name, col in ((ROOT[k], "C2"), (ROOT[k + 3], "C3")):
+                b.plot(ps, [float(r["root_" + name]) for r in s], ls, color=col, label=f"{name.replace('_', ' ')} ({aero})")
+            b.set_title(f"blade root (rotating): {ROOT[k].replace('_', ' ')}, {ROOT[k + 3].replace('_', ' ')}", fontsize=9)
+            b.set_xlabel("psi (deg) of the reference blade")
+    for a in ax.flat:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=6)
+        a.set_xticks([0, 90, 180, 270, 360])
+    ax[0, 0].set_ylabel("hub load / I_b (Eqn 5.59)")
+    ax[1, 0].set_ylabel("root load / I_b")
+    fig.suptitle("Hub-load time history, trimmed, at the HHC advance ratio")
+    save(fig, folder, "hub_history.png")
+
+
 def plot_phase(folder):
     rs = rows(folder, "phase.csv")
     fig, ax = plt.subplots(1, 3, figsize=(14, 4.2), sharey=True)
-    channels = {"0": "collective", "1": "lateral (cos psi)", "2": "longitudinal (sin psi)"}
+    # Channels by harmonic; the report's labels: sin psi "lateral", cos psi "longitudinal" (docs/hhc.md).
+    channels = {"0": "collective theta_0", "c": "cos psi theta_c (report: longitudinal)",
+                "s": "sin psi theta_s (report: lateral)"}
     for a, (ch, name) in zip(ax, channels.items()):
         for aero in sorted({r["aero"] for r in rs}):
             s = [r for r in rs if r["channel"] == ch and r["aero"] == aero]
@@ -183,6 +221,7 @@ def main():
     plot_trim(folder)
     plot_stability(folder)
     plot_hubloads(folder)
+    plot_hub_history(folder)
     plot_phase(folder)
     plot_linearity(folder)
     plot_loops(folder)

@@ -43,7 +43,7 @@ struct HhcOptions {
   int harmonics = 0;
   // open loop
   std::string study = "transfer";
-  int channel = -1;
+  std::string channel;  // phase study: "" all, or 0 | c | s (parse_channel)
   double phase_step = 90.0;
   bool exact = false;
   double load_step = 1e-3;
@@ -61,6 +61,7 @@ bool trim_at(const analysis::RotorAnalysis& rotor, double mu, const HhcOptions& 
              nlohmann::ordered_json& trim_j, nlohmann::ordered_json& fail_j) {
   trim::FullTrimOptions fo;
   fo.model = model_options(o);
+  fo.harmonics = o.harmonics;  // the reported model: the plant's harmonics (0: the case's)
   fo.verbose = o.verbose;
   const auto t = rotor.trim(analysis::TrimMethod::full, mu, fo);
   trim_j = {{"method", "full"}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg}, {"theta1s_deg", t.x.theta1s / kDeg},
@@ -313,7 +314,33 @@ nlohmann::ordered_json block_form_json(const Eigen::MatrixXd& T) {
   return rows;
 }
 
+// The HHC input channels by their harmonic (Eqn 6.88): 0 the collective theta_0, c the cos psi
+// channel theta_c, s the sin psi channel theta_s. The report's words (notation list; chapter I;
+// section 8.3) are only labels: sin psi = "lateral", cos psi = "longitudinal" -- the opposite of the
+// usual helicopter usage (theta_1c lateral, theta_1s longitudinal cyclic), docs/hhc.md.
+const char* const kChannelKey[3] = {"theta_0", "theta_c", "theta_s"};
+const char* const kChannelCsv[3] = {"0", "c", "s"};
+const char* const kChannelLabel[3] = {"collective", "cos psi (the report's longitudinal)", "sin psi (the report's lateral)"};
+
+// -1: all channels. The old numbers 1, 2 and the words lateral/longitudinal are refused (exit 2):
+// the old CLI called the cos psi channel 1 "lateral", the report calls it longitudinal.
+int parse_channel(const std::string& v) {
+  if (v.empty()) return -1;
+  if (v == "0" || v == "theta_0") return 0;
+  if (v == "c" || v == "theta_c") return 1;
+  if (v == "s" || v == "theta_s") return 2;
+  std::string why;
+  if (v == "1") why = "0, c or s: the old --channel 1 ('lateral (C)') is the cos psi channel, now --channel c";
+  else if (v == "2") why = "0, c or s: the old --channel 2 ('longitudinal (S)') is the sin psi channel, now --channel s";
+  else if (v == "lateral" || v == "longitudinal" || v == "collective")
+    why = "0 (collective), c (cos psi) or s (sin psi): '" + v + "' is ambiguous (the report calls sin psi lateral and "
+          "cos psi longitudinal, the usual helicopter usage the opposite)";
+  else why = "0 (collective theta_0), c (cos psi channel theta_c) or s (sin psi channel theta_s), got '" + v + "'";
+  throw InputError("(command line)", "--channel", why);
+}
+
 int run_open(const HhcOptions& o) {
+  const int channel = parse_channel(o.channel);  // before any work: a bad value exits 2 at once
   const analysis::RotorAnalysis rotor(load_case(o.case_file));
   response::Controls ctl;
   nlohmann::ordered_json trim_j, fail_j;
@@ -386,7 +413,7 @@ int run_open(const HhcOptions& o) {
       std::vector<double> phases;
       for (double p = 0.0; p <= 360.0 + 1e-9; p += o.phase_step) phases.push_back(p);
       for (int ch = 0; ch < 3; ++ch) {
-        if (o.channel >= 0 && ch != o.channel) continue;
+        if (channel >= 0 && ch != channel) continue;
         nlohmann::ordered_json pts = nlohmann::ordered_json::array();
         const auto sweep = hhcloop::phase_sweep(plant, ch, 1.0 / 3.0, phases);
         if (!sweep.converged) return failed(sweep.diagnostics);
@@ -394,11 +421,12 @@ int run_open(const HhcOptions& o) {
           nlohmann::ordered_json e = eval_json(p.eval);
           e["phase_deg"] = p.phase_deg;
           pts.push_back(e);
-          csv += fmt::format("{},{}", ch, p.phase_deg);
+          csv += fmt::format("{},{}", kChannelCsv[ch], p.phase_deg);
           for (const auto& h : p.eval.loads.hub) csv += fmt::format(",{:.10g}", h.peak_to_peak);
           csv += "\n";
         }
-        j["channels"][ch == 0 ? "collective" : ch == 1 ? "lateral_C" : "longitudinal_S"] = pts;
+        j["channels"][kChannelKey[ch]] = pts;
+        j["channel_labels"][kChannelKey[ch]] = kChannelLabel[ch];
       }
     } else {
       std::vector<double> amps;
@@ -468,8 +496,9 @@ void register_hhc(CLI::App& app, Action& action) {
   add_common(p, *oo);
   p->add_option("--study", oo->study, "transfer (8.4) | phase (8.2) | linearity (8.3)")
       ->check(CLI::IsMember({"transfer", "phase", "linearity"}));
-  p->add_option("--channel", oo->channel, "phase study: 0 collective, 1 lateral (C), 2 longitudinal (S); default all")
-      ->check(CLI::Range(0, 2));
+  p->add_option("--channel", oo->channel,
+                "phase study: 0 (collective), c (cos psi, theta_c) or s (sin psi, theta_s); default all. The report "
+                "calls s lateral and c longitudinal (docs/hhc.md)");
   p->add_flag("--exact", oo->exact,
               "transfer study: also T from the sensitivity of the periodic solution (T_exact, comparison, timing)");
   p->add_option("--load-step", oo->load_step, "--exact: step of the hub-load directional derivative, deg")

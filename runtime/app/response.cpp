@@ -39,9 +39,11 @@ struct SimOptions {
   double mu = kUnset, theta0_deg = kUnset, theta1s_deg = kUnset, theta1c_deg = kUnset, lambda = kUnset;
   int harmonics = 0, max_iterations = 40, tabulate = 65;
   double tolerance = 1e-6;
-  std::string csv;
+  std::string csv, hub_history;
+  int hub_harmonics = 5;
   bool verbose = false;
   std::string trim = "full";  // flap | full: used when no controls are given
+  std::string trim_model = "reported";  // reported | reduced (the full trim's model, docs/trim.md)
   std::string hub_quadrature = "eom";  // eom (the stations of the equations of motion) | report16
   std::string solver = "quasilinearization";  // | harmonic-balance (docs/response.md)
 };
@@ -65,6 +67,10 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
   s->add_option("--theta0-deg", o.theta0_deg, "collective pitch, deg (default: trimmed)");
   s->add_option("--trim", o.trim, "flap | full: the trim used when no controls are given")
       ->check(CLI::IsMember({"flap", "full"}));
+  s->add_option("--trim-model", o.trim_model,
+                "reported (default: the full trim converges the reported model) | reduced (the report's "
+                "2-element, 4-mode, 2-harmonic trim model of section 3.3.3.3)")
+      ->check(CLI::IsMember({"reported", "reduced"}));
   s->add_option("--lambda", o.lambda, "inflow ratio, with --theta0-deg (default: momentum theory sqrt(C_W/2) in hover)");
   s->add_flag("--verbose", o.verbose, "progress on stderr");
   if (forward_flight) {
@@ -84,6 +90,12 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
         ->check(CLI::Range(0, 4001));
     s->add_flag("--timing", o.timing, "add timing.{total_s, jacobian_s} to the JSON");
     s->add_option("--csv", o.csv, "write the tip response (flap w, lag v, torsion phi vs psi) to this CSV");
+    s->add_option("--hub-history", o.hub_history,
+                  "write the hub-load time history to this CSV: psi, the six fixed-frame hub loads and the reference "
+                  "blade's six rotating root loads (over I_b, Eqn 5.59)");
+    s->add_option("--hub-harmonics", o.hub_harmonics,
+                  "harmonics of the hub and root loads reported in the JSON (cos, sin: 1..K; default 5)")
+        ->check(CLI::Range(1, 60));
     s->add_option("--hub-quadrature", o.hub_quadrature,
                   "eom (default: the stations and acceleration of the equations of motion) | report16 (Eqn 5.45)")
         ->check(CLI::IsMember({"eom", "report16"}));
@@ -116,21 +128,79 @@ struct TrimOutcome {
   analysis::TrimSolution t;
 };
 
+// The response options of the reported forward-flight response (and of the full trim's reported model).
+response::ResponseOptions response_options(const SimOptions& o, const Case& c) {
+  response::ResponseOptions ro;
+  ro.harmonics = o.harmonics > 0 ? o.harmonics : c.discretization.harmonics;
+  ro.tolerance = o.convergence == "norm" ? o.tolerance : 1e300;
+  ro.convergence = o.convergence == "norm" ? response::Convergence::norm : response::Convergence::sum;
+  if (o.convergence == "sum") ro.delta = o.tolerance == 1e-6 ? 0.5 : o.tolerance;  // the report's DELTA = 0.5 %
+  ro.max_iterations = o.max_iterations;
+  ro.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
+  ro.tabulate = o.tabulate;
+  ro.verbose = o.verbose;
+  return ro;
+}
+
 TrimOutcome run_trim(const analysis::RotorAnalysis& rotor, double mu, const SimOptions& o, bool hover) {
   trim::FullTrimOptions fo;
   fo.model = model_options(o);
-  if (fo.model.aero == response::AeroModel::typical_section) fo.model.aero = response::AeroModel::unsteady;
+  fo.trim_model = o.trim_model == "reduced" ? trim::TrimModel::reduced : trim::TrimModel::reported;
+  // The typical-section model needs a time history; the trim uses the unsteady model (labelled, and
+  // its residuals are not checked against the reported typical-section response).
+  const bool typical = fo.model.aero == response::AeroModel::typical_section;
+  if (typical) fo.model.aero = response::AeroModel::unsteady;
+  fo.response = response_options(o, rotor.rotor_case());
+  fo.harmonics = fo.response.harmonics;
+  fo.hub_span_gauss_points = o.hub_quadrature == "report16" ? 16 : 0;
   fo.verbose = o.verbose;
   const analysis::TrimMethod m =
       hover ? analysis::TrimMethod::hover : o.trim == "full" ? analysis::TrimMethod::full : analysis::TrimMethod::flap;
-  return {analysis::to_string(m), rotor.trim(m, mu, fo)};
+  TrimOutcome t{analysis::to_string(m), rotor.trim(m, mu, fo)};
+  if (hover && fo.trim_model == trim::TrimModel::reduced) t.method = "hover (full trim at mu = 0)";
+  if (typical) {
+    t.t.trims_reported = false;
+    t.t.model += " (unsteady aerodynamics: the typical-section model is not trimmed)";
+  }
+  return t;
 }
 
 nlohmann::ordered_json trim_json(const TrimOutcome& o, double mu) {
   const analysis::TrimSolution& t = o.t;
-  return {{"method", o.method}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg}, {"theta1s_deg", t.x.theta1s / kDeg},
-          {"theta1c_deg", t.x.theta1c / kDeg}, {"lambda", t.x.lambda}, {"alpha_deg", t.x.alpha / kDeg},
-          {"converged", t.converged}, {"residual_norm", t.residual_norm}, {"response_evaluations", t.evaluations}};
+  return {{"method", o.method}, {"model", t.model}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg},
+          {"theta1s_deg", t.x.theta1s / kDeg}, {"theta1c_deg", t.x.theta1c / kDeg}, {"lambda", t.x.lambda},
+          {"alpha_deg", t.x.alpha / kDeg}, {"converged", t.converged}, {"residual_norm", t.residual_norm},
+          {"response_evaluations", t.evaluations}, {"accelerator_evaluations", t.accelerator_evaluations}};
+}
+
+// The trim equations 3.18-3.22 / C_W evaluated with the reported response's own loads. When the
+// trim converged the reported model, every one must be below the trim tolerance (1e-6): a larger
+// one is a failed sanity check (exit 3), never printed as a trimmed result.
+constexpr double kTrimTolerance = 1e-6;
+nlohmann::ordered_json reported_residuals_json(const Case& c, double mu, const TrimOutcome& to,
+                                               const hubloads::HubLoads& h, bool* ok) {
+  const analysis::TrimSolution& t = to.t;
+  const auto f = trim::trim_residuals(c, mu, t.x, h);
+  double mx = 0;
+  for (double v : f) mx = std::max(mx, std::fabs(v));
+  *ok = !t.trims_reported || mx < kTrimTolerance;
+  return {{"label", t.trims_reported ? "FT1..FT5 / C_W of the reported loads (trimmed model)"
+                                     : "FT1..FT5 / C_W of the reported loads (NOT the trim model: not trimmed)"},
+          {"values", f}, {"max_abs", mx}};
+}
+
+int report_residual_failure(const SimOptions& o, double mu, const nlohmann::ordered_json& res) {
+  nlohmann::ordered_json j;
+  j["case"] = o.case_file;
+  j["mu"] = mu;
+  j["converged"] = false;
+  j["diagnostics"] = {{"stage", "trim check"},
+                      {"failure", "the trim residuals of the reported response exceed 1e-6 (scaled by C_W)"},
+                      {"reported_residuals", res}};
+  std::cout << j.dump(2) << "\n";
+  std::cerr << "hhcsim: the reported response does not satisfy the trim equations (max |FT|/C_W "
+            << res["max_abs"].get<double>() << ")\n";
+  return 3;
 }
 
 Built build(const SimOptions& o, bool hover, TrimOutcome* trimmed) {
@@ -281,6 +351,19 @@ int run_hover(const SimOptions& o) {
   j["iterations"] = r.iterations;
   j["residual_history"] = r.residual_history;
   j["y0"] = std::vector<double>(r.y0.data(), r.y0.data() + r.y0.size());
+  // Rotor coefficients of this equilibrium (the force integration of chapter V): C_P = C_Q in these
+  // coefficients; figure of merit FM = C_T^(3/2) / (sqrt(2) C_P) (ideal induced power over power).
+  const auto hl = b.rotor->hub_loads(hs);
+  const double fm = hl.CP > 0.0 && hl.CT > 0.0 ? std::pow(hl.CT, 1.5) / (std::sqrt(2.0) * hl.CP) : 0.0;
+  j["CT"] = hl.CT;
+  j["CP"] = hl.CP;
+  j["CQ"] = hl.CP;
+  j["figure_of_merit"] = fm;
+  if (!trimmed.method.empty()) {
+    bool ok = true;
+    j["trim"]["reported_residuals"] = reported_residuals_json(b.rotor->rotor_case(), 0.0, trimmed, hl, &ok);
+    if (!ok) return report_residual_failure(o, 0.0, j["trim"]["reported_residuals"]);
+  }
   if (full) {
     j["eigenvalues"] = structural_json(hs.structural);
     j["aerodynamic_eigenvalues"] = aero_exponents_json(hs.aerodynamic, false);
@@ -296,6 +379,7 @@ int run_hover(const SimOptions& o) {
   } else {
     std::cout << fmt::format("hover: theta0 {:.3f} deg, lambda {:.5f}, Newton iterations {}\n", b.controls.theta0 / kDeg,
                              b.controls.lambda, r.iterations);
+    std::cout << fmt::format("  C_T {:.6f}  C_P {:.4e}  figure of merit {:.4f}\n", hl.CT, hl.CP, fm);
     for (const auto& e : r.eigenvalues)
       std::cout << fmt::format("  {:>8.5f} {:+9.5f}i  mode {} ({})\n", e.real, e.imag, e.mode, e.dominant);
     print_aero_summary(hs.aerodynamic);
@@ -307,19 +391,17 @@ int run_response(const SimOptions& o) {
   TrimOutcome trimmed;
   Built b = build(o, false, &trimmed);
   if (!trimmed.method.empty() && !trimmed.t.converged) return report_trim_failure(o, trimmed, o.mu);
-  response::ResponseOptions ro;
-  ro.harmonics = o.harmonics > 0 ? o.harmonics : b.rotor->rotor_case().discretization.harmonics;
-  ro.tolerance = o.convergence == "norm" ? o.tolerance : 1e300;
-  ro.convergence = o.convergence == "norm" ? response::Convergence::norm : response::Convergence::sum;
-  if (o.convergence == "sum") ro.delta = o.tolerance == 1e-6 ? 0.5 : o.tolerance;  // the report's DELTA = 0.5 %
-  ro.max_iterations = o.max_iterations;
-  ro.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
-  ro.tabulate = o.tabulate;
-  ro.verbose = o.verbose;
+  const Case& rc = b.rotor->rotor_case();
+  response::ResponseOptions ro = response_options(o, rc);
   ro.solver = o.solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance
                                              : response::PeriodicSolver::quasilinearization;
+  // A response trimmed on the reported model is converged to the trim's inner tolerance, from the
+  // trim's last response, so that its loads satisfy the trim equations (checked below).
+  const bool warm = trimmed.t.trims_reported && trimmed.t.y.rows() == rc.discretization.modes &&
+                    trimmed.t.y.harmonics() == ro.harmonics;
+  if (warm && o.convergence == "norm") ro.tolerance = std::min(ro.tolerance, trim::FullTrimOptions{}.inner_tolerance);
   const bool full = full_linearization(o);
-  const auto rs = b.rotor->response(b.controls, model_options(o), ro, nullptr,
+  const auto rs = b.rotor->response(b.controls, model_options(o), ro, warm ? &trimmed.t.y : nullptr,
                                     full ? response::Linearization::full : response::Linearization::frozen_H);
   const auto& r = rs.result;
   const auto& aug = rs.augmented;
@@ -389,12 +471,21 @@ int run_response(const SimOptions& o) {
     j["tip_response"][names[i]] = row;
   }
   // Hub loads by force integration (Chapter V), normalized by I_b (5.59).
+  hubloads::HubLoadOptions hopt;
+  hopt.harmonics = o.hub_harmonics;
+  // Enough azimuths for K harmonics (more than 2 K + 1 samples; the default 36 per blade otherwise).
+  hopt.azimuth_points = std::max(36 * rc.rotor.blades, 4 * o.hub_harmonics + 4);
   const auto hl = b.rotor->hub_loads(
-      rs, o.hub_quadrature == "report16" ? analysis::HubQuadrature::report16 : analysis::HubQuadrature::eom);
+      rs, o.hub_quadrature == "report16" ? analysis::HubQuadrature::report16 : analysis::HubQuadrature::eom, hopt);
   for (int i = 0; i < 6; ++i) j["hub_loads"][hubloads::hub_name(i)] = harmonics_json(hl.hub[static_cast<std::size_t>(i)]);
   j["CT"] = hl.CT;
   j["CP"] = hl.CP;
   j["CH"] = hl.CH;
+  if (!trimmed.method.empty()) {
+    bool ok = true;
+    j["trim"]["reported_residuals"] = reported_residuals_json(rc, o.mu, trimmed, hl, &ok);
+    if (!ok && o.convergence == "norm") return report_residual_failure(o, o.mu, j["trim"]["reported_residuals"]);
+  }
   for (int i = 0; i < 6; ++i) j["root_loads"][hubloads::root_name(i)] = harmonics_json(hl.root[static_cast<std::size_t>(i)]);
   if (o.timing) {
     j["timing"] = {{"total_s", r.time_total_s}, {"jacobian_s", r.time_jacobian_s}};
@@ -411,6 +502,20 @@ int run_response(const SimOptions& o) {
       csv << fmt::format("{},{:.10g},{:.10g},{:.10g}\n", s, t[0], t[1], t[2]);
     }
     write_file_atomically(o.csv, csv.str());
+  }
+  if (!o.hub_history.empty()) {
+    std::ostringstream csv;
+    csv << "psi_deg";
+    for (int i = 0; i < 6; ++i) csv << ",hub_" << hubloads::hub_name(i);
+    for (int i = 0; i < 6; ++i) csv << ",root_" << hubloads::root_name(i);
+    csv << "\n";
+    for (std::size_t k = 0; k < hl.psi.size(); ++k) {
+      csv << fmt::format("{:.6g}", hl.psi[k] / kDeg);
+      for (int i = 0; i < 6; ++i) csv << fmt::format(",{:.10g}", hl.hub_history[static_cast<std::size_t>(i)][k]);
+      for (int i = 0; i < 6; ++i) csv << fmt::format(",{:.10g}", hl.root_history[static_cast<std::size_t>(i)][k]);
+      csv << "\n";
+    }
+    write_file_atomically(o.hub_history, csv.str());
   }
   if (o.json) {
     std::cout << j.dump(2) << "\n";
@@ -461,6 +566,10 @@ void register_response(CLI::App& app, Action& action) {
   t->add_option("--mu", to->mu, "advance ratio")->required()->check(CLI::Range(0.0, 1.0));
   t->add_option("--method", to->trim, "flap | full")->check(CLI::IsMember({"flap", "full"}));
   t->add_option("--aero", to->aero, "quasisteady | unsteady (full trim)")->check(CLI::IsMember({"quasisteady", "unsteady"}));
+  t->add_option("--trim-model", to->trim_model,
+                "reported (default: the case's discretization, the model hhcsim response reports) | reduced "
+                "(the report's trim model of section 3.3.3.3)")
+      ->check(CLI::IsMember({"reported", "reduced"}));
   t->add_flag("--json", to->json, "print JSON to stdout");
   t->add_flag("--verbose", to->verbose, "progress on stderr");
   t->callback([to, &action]() { action = [to]() { return run_trim_command(*to); }; });

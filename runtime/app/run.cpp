@@ -3,8 +3,8 @@
 // The studies are library code (hhc/studies/studies.hpp: modes, trims, trimmed responses, HHC
 // transfer matrix and cautious closed loop, open loop and fixed gain per aerodynamic model) and so
 // are their writers (hhc/studies/io.hpp); this file keeps the flags, the files, the figures
-// (trim.png, stability.png, hubloads.png, phase.png, linearity.png, loops.png by scripts/plot_run.py,
-// /usr/bin/python3 + matplotlib) and the progress.
+// (trim.png, stability.png, hubloads.png, hub_history.png, phase.png, linearity.png, loops.png by
+// scripts/plot_run.py, /usr/bin/python3 + matplotlib) and the progress.
 // summary.json records every study with `converged`; a study that does not converge is listed as not
 // converged (no values) and the command exits 3 at the end. A bad case file exits 2 before anything
 // is written. --quick: mu = --hhc-mu and quasisteady only.
@@ -101,7 +101,8 @@ json make_figures(const RunOptions& o, Progress& progress) {
       const int rc = run_python(script, o.out);
       if (rc == 0) {
         f = {{"status", "written"},
-             {"files", {"trim.png", "stability.png", "hubloads.png", "phase.png", "linearity.png", "loops.png"}}};
+             {"files", {"trim.png", "stability.png", "hubloads.png", "hub_history.png", "phase.png", "linearity.png",
+                        "loops.png"}}};
       } else if (rc == 4) {
         f = {{"status", "skipped"}, {"reason", "matplotlib is not installed for /usr/bin/python3"}};
       } else {
@@ -134,6 +135,8 @@ int run_studies(const RunOptions& o) {
   write_file_atomically(file("trim.csv"), io::trim_csv(r.trims));
   write_file_atomically(file("response.csv"), io::response_csv(r.responses, rotor.rotor_case().discretization.modes));
   write_file_atomically(file("floquet.csv"), io::floquet_csv(r.responses));
+  // The hub-load time history at the HHC advance ratio (0.3; the OH-6A's 0.253).
+  write_file_atomically(file("hub_history.csv"), io::hub_history_csv(r.responses, o.plan.hhc_mu));
   write_file_atomically(file("hhc.json"), io::hhc_json(o.case_file, r.hhc).dump(2) + "\n");
   json oj = json::array();
   for (const auto& s : r.open_loop) oj.push_back(io::open_loop_json(s));
@@ -143,7 +146,8 @@ int run_studies(const RunOptions& o) {
   write_file_atomically(file("loops.csv"), io::loops_csv(r.open_loop));
 
   json summary = io::summary_json(o.case_file, r);
-  folder.record({"trim.png", "stability.png", "hubloads.png", "phase.png", "linearity.png", "loops.png"});
+  folder.record({"trim.png", "stability.png", "hubloads.png", "hub_history.png", "phase.png", "linearity.png",
+                 "loops.png"});
   summary["figures"] = make_figures(o, progress);
   const bool all_converged = r.converged();
   summary["converged"] = all_converged;

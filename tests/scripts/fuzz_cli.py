@@ -37,6 +37,7 @@ COMMON_SIM = {
     "--reverse-flow": ("enum", ["4.31", "4.29"]),
     "--axial-displacement": ("enum", ["on", "off"]),
     "--trim": ("enum", ["flap", "full"]),
+    "--trim-model": ("enum", ["reported", "reduced"]),
     "--theta0-deg": ("float", None, None), "--lambda": ("float", None, None),
 }
 FORWARD = {
@@ -44,6 +45,7 @@ FORWARD = {
     "--convergence": ("enum", ["norm", "sum"]), "--tolerance": ("float", 1e-300, None),
     "--harmonics": ("int", 1, 30), "--max-iterations": ("int", 1, 1000), "--tabulate": ("int", 0, 4001),
     "--timing": ("flag",), "--csv": ("path",), "--hub-quadrature": ("enum", ["eom", "report16"]),
+    "--hub-history": ("path",), "--hub-harmonics": ("int", 1, 60),
 }
 HHC_COMMON = {
     "--mu": ("float", 0.0, 1.0), "--aero": ("enum", ["quasisteady", "unsteady"]),
@@ -57,14 +59,15 @@ OPTIONS = {
     "hover": dict(COMMON_SIM),
     "response": dict(COMMON_SIM, **FORWARD),
     "trim": {"--mu": ("float", 0.0, 1.0), "--method": ("enum", ["flap", "full"]),
-             "--aero": ("enum", ["quasisteady", "unsteady"]), "--json": ("flag",), "--verbose": ("flag",)},
+             "--aero": ("enum", ["quasisteady", "unsteady"]), "--json": ("flag",), "--verbose": ("flag",),
+             "--trim-model": ("enum", ["reported", "reduced"])},
     "hhc": dict(HHC_COMMON, **{"--mode": ("enum", ["local", "global"]), "--iterations": ("int", 0, 100),
                                "--step-mu": ("float", 0.0, 1.0), "--step-iterations": ("int", 0, 100),
                                "--lambda": ("float", 1e-300, None), "--noise": ("enum", ["later", "first"]),
                                "--max-amplitude-deg": ("float", 0.0, None),
                                "--transfer": ("enum", ["increments", "central"]), "--timing": ("flag",)}),
     "hhc-open": dict(HHC_COMMON, **{"--study": ("enum", ["transfer", "phase", "linearity"]),
-                                    "--channel": ("int", 0, 2), "--exact": ("flag",),
+                                    "--channel": ("enum", ["0", "c", "s"]), "--exact": ("flag",),
                                     "--load-step": ("float", 1e-300, None), "--phase-step": ("float", 1.0, 360.0)}),
     "run": {"--out": ("path",), "--quick": ("flag",), "--no-plots": ("flag",)},
 }
@@ -76,8 +79,10 @@ REQUIRED = {"response": ["--mu"], "trim": ["--mu"], "hhc": ["--mu"], "hhc-open":
 # "conflict" mutation adds one.
 CONFLICTS = {
     "run": [("--mu", lambda g: "--quick" in g), ("--aero", lambda g: "--quick" in g)],
-    "response": [("--trim", lambda g: "--theta0-deg" in g)],
-    "hover": [("--trim", lambda g: "--theta0-deg" in g)],
+    "response": [("--trim", lambda g: "--theta0-deg" in g), ("--trim-model", lambda g: "--theta0-deg" in g),
+                 ("--trim-model", lambda g: g.get("--trim", "full") != "full")],
+    "hover": [("--trim", lambda g: "--theta0-deg" in g), ("--trim-model", lambda g: "--theta0-deg" in g)],
+    "trim": [("--trim-model", lambda g: g.get("--method", "full") != "full")],
     "modes": [("--stations", lambda g: "--csv" not in g)],
     "hhc": [("--step-iterations", lambda g: "--step-mu" not in g),
             ("--lambda", lambda g: g.get("--controller", "fixed-gain") not in ("cautious", "dual")),

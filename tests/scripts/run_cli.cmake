@@ -115,7 +115,7 @@ if(NOT row MATCHES "^0.300,full,quasisteady,true,[0-9]")
 endif()
 file(STRINGS ${OUT}/response.csv resp_lines)
 list(GET resp_lines 0 header)
-if(NOT header MATCHES "pp_vertical_shear" OR NOT header MATCHES ",CT,CP$")
+if(NOT header MATCHES "pp_vertical_shear" OR NOT header MATCHES ",CT,CP,trim_residual_max$")
   message(FATAL_ERROR "response.csv header: ${header}")
 endif()
 # Figures, when /usr/bin/python3 has matplotlib.

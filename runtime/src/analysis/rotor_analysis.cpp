@@ -68,7 +68,9 @@ TrimSolution RotorAnalysis::trim(TrimMethod method, double mu, const trim::FullT
   t.method = method;
   t.mu = method == TrimMethod::hover ? 0.0 : mu;
   if (method == TrimMethod::flap) {
-    const auto r = flap_trim(mu);
+    trim::FlapTrimOptions fo;
+    fo.reverse_flow = options.model.reverse_flow != response::ReverseFlow::eqn_4_29;
+    const auto r = flap_trim(mu, fo);
     t.converged = r.converged;
     t.x = {r.state.lambda, r.state.theta0, r.state.theta1s, r.state.theta1c, r.state.alpha};
     t.residual_norm = r.residual_norm / case_.rotor.weight_coefficient;
@@ -76,9 +78,11 @@ TrimSolution RotorAnalysis::trim(TrimMethod method, double mu, const trim::FullT
     t.residual_history = r.residual_history;
     t.failure = r.failure;
     t.CT = r.CT, t.CH = r.CH;
+    t.model = "flap-trim model of section 3.3.2 (first flap mode, quasisteady): does not trim the reported model";
     return t;
   }
-  const auto r = method == TrimMethod::hover ? trim::hover_trim(*this, options) : full_trim(mu, options);
+  const bool reduced = options.trim_model == trim::TrimModel::reduced;
+  const auto r = method == TrimMethod::hover && !reduced ? trim::hover_trim(*this, options) : full_trim(t.mu, options);
   t.converged = r.converged;
   t.x = r.x;
   t.residual_norm = r.residual_norm;
@@ -86,6 +90,10 @@ TrimSolution RotorAnalysis::trim(TrimMethod method, double mu, const trim::FullT
   t.residual_history = r.residual_history;
   t.failure = r.failure;
   t.CT = r.CT, t.CH = r.CH, t.CP = r.CP;
+  t.model = r.model_label;
+  t.trims_reported = r.trim_model == trim::TrimModel::reported;
+  t.accelerator_evaluations = r.accelerator_evaluations;
+  t.y = r.y;
   return t;
 }
 
@@ -152,6 +160,10 @@ hubloads::HubLoads RotorAnalysis::hub_loads(const ResponseSolution& s, HubQuadra
   mh.span_gauss_points = 16;  // Eqn 5.45 as printed
   const auto hub = model(s.controls.theta0, mh, s.modal.modes->elements(), s.modal.modes->size());
   return hubloads::compute_hub_loads(case_, *hub.model, s.controls, s.result, options);
+}
+
+hubloads::HubLoads RotorAnalysis::hub_loads(const HoverSolution& s) const {
+  return trim::hover_hub_loads(case_, *s.modal.model, s.controls, s.result.y0);
 }
 
 std::unique_ptr<hhcloop::NonlinearPlant> RotorAnalysis::plant(const response::Controls& trimmed,

@@ -153,7 +153,11 @@ HubLoads compute_hub_loads(const Case& c, const response::BladeModel& m, const r
     std::vector<double> g(static_cast<std::size_t>(N));
     for (int j = 0; j < N; ++j) g[static_cast<std::size_t>(j)] = Broot[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] / Ib;
     out.root[static_cast<std::size_t>(i)] = analyze(g, o.harmonics, nb);
+    out.hub_history[static_cast<std::size_t>(i)] = std::move(f);
+    out.root_history[static_cast<std::size_t>(i)] = std::move(g);
   }
+  out.psi.resize(static_cast<std::size_t>(N));
+  for (int j = 0; j < N; ++j) out.psi[static_cast<std::size_t>(j)] = 2 * M_PI * j / N;
   // 5.57-5.58 for a general lift-curve slope: C = S a (c/R) Rbar / (pi gamma I_b) for forces
   // (nondimensional by m0 Omega^2 l^2), C = M a (c/R) / (pi gamma I_b) for moments (m0 Omega^2 l^3).
   const double fF = c.rotor.lift_curve_slope * c.blade.chord_over_R * m.Rbar() / (kPi * c.rotor.lock_number);

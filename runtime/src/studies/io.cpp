@@ -151,6 +151,7 @@ json response_row_json(const ResponseRow& r) {
   for (int i = 0; i < 6; ++i) j["peak_to_peak"][hubloads::hub_name(i)] = r.pp[static_cast<std::size_t>(i)];
   j["CT"] = r.CT;
   j["CP"] = r.CP;
+  j["trim_residual_max"] = r.trim_residual_max;
   return j;
 }
 
@@ -158,11 +159,11 @@ std::string response_csv(const std::vector<ResponseRow>& rows, int modes) {
   std::string s = "mu,aero,converged,iterations,floquet_max_real";
   for (int k = 1; k <= modes; ++k) s += fmt::format(",floquet_max_real_mode{}", k);
   for (int i = 0; i < 6; ++i) s += std::string(",pp_") + hubloads::hub_name(i);
-  s += ",CT,CP\n";
+  s += ",CT,CP,trim_residual_max\n";
   for (const auto& r : rows) {
     s += fmt::format("{:.3f},{},{}", r.mu, r.aero, r.converged ? "true" : "false");
     if (!r.converged) {
-      s += std::string(static_cast<std::size_t>(2 + modes + 6 + 2), ',') + "\n";
+      s += std::string(static_cast<std::size_t>(2 + modes + 6 + 3), ',') + "\n";
       continue;
     }
     s += fmt::format(",{},{}", r.iterations, g(max_real(r, 0)));
@@ -171,7 +172,7 @@ std::string response_csv(const std::vector<ResponseRow>& rows, int modes) {
       s += std::isfinite(m) ? "," + g(m) : std::string(",");  // blank: no exponent dominated by mode k
     }
     for (double p : r.pp) s += "," + g(p);
-    s += fmt::format(",{},{}\n", g(r.CT), g(r.CP));
+    s += fmt::format(",{},{},{:.3e}\n", g(r.CT), g(r.CP), r.trim_residual_max);
   }
   return s;
 }
@@ -262,6 +263,23 @@ json open_loop_json(const OpenLoopStudy& s) {
   return j;
 }
 
+std::string hub_history_csv(const std::vector<ResponseRow>& rows, double mu) {
+  std::string s = "aero,psi_deg";
+  for (int i = 0; i < 6; ++i) s += std::string(",hub_") + hubloads::hub_name(i);
+  for (int i = 0; i < 6; ++i) s += std::string(",root_") + hubloads::root_name(i);
+  s += "\n";
+  for (const auto& r : rows) {
+    if (!r.converged || std::fabs(r.mu - mu) > 1e-9) continue;
+    for (std::size_t k = 0; k < r.psi.size(); ++k) {
+      s += fmt::format("{},{:.6g}", r.aero, r.psi[k] / kDeg);
+      for (std::size_t i = 0; i < 6; ++i) s += "," + g(r.hub_history[i][k]);
+      for (std::size_t i = 0; i < 6; ++i) s += "," + g(r.root_history[i][k]);
+      s += "\n";
+    }
+  }
+  return s;
+}
+
 std::string phase_csv(const std::vector<OpenLoopStudy>& v) {
   std::string s = "aero,channel,phase_deg";
   for (int k = 0; k < 6; ++k) s += fmt::format(",pp_{0},pct_{0}", hubloads::hub_name(k));
@@ -271,7 +289,8 @@ std::string phase_csv(const std::vector<OpenLoopStudy>& v) {
     const auto& base = r.baseline;
     for (const auto& ph : r.phases) {
       const auto& p = ph.point;
-      s += fmt::format("{},{},{}", r.aero, ph.channel, p.phase_deg);
+      // Channels by harmonic: 0 collective, c cos psi, s sin psi (docs/hhc.md, "Channel names").
+      s += fmt::format("{},{},{}", r.aero, "0cs"[ph.channel], p.phase_deg);
       for (std::size_t k = 0; k < 6; ++k)
         s += fmt::format(",{:.10g},{:.6g}", p.eval.loads.hub[k].peak_to_peak,
                          100.0 * p.eval.loads.hub[k].peak_to_peak / base.loads.hub[k].peak_to_peak);
@@ -332,7 +351,7 @@ json summary_json(const std::string& case_file, const RunResult& r) {
   json rj = json::array();
   for (const auto& x : r.responses) rj.push_back(response_row_json(x));
   summary["studies"]["response"] = {
-      {"converged", r.responses_converged()}, {"files", {"response.csv", "floquet.csv"}}, {"points", rj}};
+      {"converged", r.responses_converged()}, {"files", {"response.csv", "floquet.csv", "hub_history.csv"}}, {"points", rj}};
   const HhcStudy& hhc = r.hhc;
   json hs = {{"converged", hhc.converged}, {"files", {"hhc.json"}}, {"mu", r.plan.hhc_mu}, {"aero", r.plan.hhc_aero()}};
   if (hhc.converged) {

@@ -54,6 +54,7 @@ TrimRow trim_row(const analysis::RotorAnalysis& rotor, analysis::TrimMethod meth
   TrimRow t;
   t.mu = mu, t.method = analysis::to_string(method), t.aero = aero, t.converged = r.converged, t.x = r.x;
   t.residual_norm = r.residual_norm, t.evaluations = r.evaluations, t.failure = r.failure;
+  t.model = r.model, t.y = r.y;
   return t;
 }
 
@@ -87,7 +88,11 @@ ResponseRow response_row(const analysis::RotorAnalysis& rotor, const TrimRow& t)
   }
   response::ResponseOptions ro;
   ro.harmonics = c.discretization.harmonics;
-  const auto rs = rotor.response(controls_of(rotor, t), model_options(t.aero), ro);
+  // Converged to the trim's inner tolerance from the trim's own response (the full trim converged
+  // this model), so that its loads satisfy the trim equations (docs/trim.md).
+  ro.tolerance = trim::FullTrimOptions{}.inner_tolerance;
+  const bool warm = t.y.rows() == c.discretization.modes && t.y.harmonics() == ro.harmonics;
+  const auto rs = rotor.response(controls_of(rotor, t), model_options(t.aero), ro, warm ? &t.y : nullptr);
   const auto& r = rs.result;
   if (!r.converged) {
     row.stage = "response", row.failure = r.failure.empty() ? "response did not converge" : r.failure;
@@ -99,6 +104,14 @@ ResponseRow response_row(const analysis::RotorAnalysis& rotor, const TrimRow& t)
   row.floquet = r.floquet;
   for (std::size_t i = 0; i < 6; ++i) row.pp[i] = hl.hub[i].peak_to_peak;
   row.CT = hl.CT, row.CP = hl.CP;
+  row.psi = hl.psi, row.hub_history = hl.hub_history, row.root_history = hl.root_history;
+  for (double v : trim::trim_residuals(c, t.mu, t.x, hl)) row.trim_residual_max = std::max(row.trim_residual_max, std::fabs(v));
+  if (t.method == "full" && !(row.trim_residual_max < 1e-6)) {
+    // A failed sanity check, never a result: the full trim converged this model to 1e-6.
+    row.converged = false;
+    row.stage = "trim check";
+    row.failure = fmt::format("the response's loads miss the trim equations by {:.3e} C_W (> 1e-6)", row.trim_residual_max);
+  }
   return row;
 }
 

@@ -1,78 +1,126 @@
 #include "hhc/trim/full_trim.hpp"
 
 #include <unsupported/Eigen/NonLinearOptimization>
+#include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
-
-#include "hhc/hubloads/hubloads.hpp"
+#include <memory>
 
 namespace hhc::trim {
 
+const char* to_string(TrimModel m) { return m == TrimModel::reported ? "reported" : "reduced"; }
+
+std::vector<double> trim_residuals(const Case& c, double mu, const TrimVariables& x, const hubloads::HubLoads& h) {
+  const double CW = c.rotor.weight_coefficient, fA = c.rotor.fuselage_drag_area, hR = c.rotor.fuselage_offset;
+  const double ca = std::cos(x.alpha), sa = std::sin(x.alpha);
+  std::vector<double> f(5);
+  f[0] = h.CT + 2 * std::sqrt(mu * mu + x.lambda * x.lambda) * (mu * std::tan(x.alpha) - x.lambda);  // 3.18
+  f[1] = h.CM_roll;                                                                                  // 3.19
+  f[2] = h.CM_pitch - 0.5 * mu * mu * fA * hR * ca + hR * CW * sa;                                   // 3.20
+  f[3] = h.CT * ca + h.CH * sa - CW;                                                                 // 3.21
+  f[4] = h.CT * sa - h.CH * ca - 0.5 * mu * mu * fA;                                                 // 3.22
+  for (auto& v : f) v /= CW;
+  return f;
+}
+
+hubloads::HubLoads hover_hub_loads(const Case& c, const response::BladeModel& model, const response::Controls& ctl,
+                                   const Eigen::VectorXd& y0) {
+  response::ResponseResult r;
+  r.converged = true;
+  r.y = response::FourierSeries::zero(static_cast<int>(y0.size()), 0);
+  r.y.c.col(0) = y0;
+  return hubloads::compute_hub_loads(c, model, ctl, r);
+}
+
 namespace {
 
-// One trim evaluation: a converged response of the reduced model and its mean hub loads.
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct ModelSpec {
+  int elements = 0, modes = 0, harmonics = 0;
+  int hub_azimuth_points = 0;  // 0: compute_hub_loads' default
+  int hub_span_gauss_points = 0;
+};
+
+// One trim evaluation on one model: a converged response and its mean hub loads. The model is
+// asked of the rotor (RotorAnalysis: its cached modes at theta_0), never assembled here.
 struct Evaluator {
-  Evaluator(const response::ModelSource& r, double m, const FullTrimOptions& oo)
-      : rotor(r), c(r.rotor_case()), mu(m), o(oo) {}
+  Evaluator(const response::ModelSource& r, double m, const FullTrimOptions& oo, ModelSpec s)
+      : rotor(r), c(r.rotor_case()), mu(m), o(oo), spec(s) {}
   const response::ModelSource& rotor;
   const Case& c;
   double mu;
   const FullTrimOptions& o;
+  ModelSpec spec;
   int count = 0;
   double last_theta0 = 1e300;
-  response::ModalModel modal;
+  response::ModalModel modal, hub_modal;
   response::FourierSeries warm;
   bool have_warm = false;
-  bool failed = false;
   std::string failure;
+  response::ResponseResult last;  // of the last successful evaluation
+  hubloads::HubLoads last_loads;
 
   bool loads(const TrimVariables& x, hubloads::HubLoads& out) {
     ++count;
     if (x.theta0 != last_theta0 || !modal.model) {
       // Section 3.3.3.4 step 2: the coupled modes depend on theta_0.
-      modal = rotor.model(x.theta0, o.model, o.elements, o.modes);
+      modal = rotor.model(x.theta0, o.model, spec.elements, spec.modes);
+      if (spec.hub_span_gauss_points > 0) {
+        response::ModelOptions mh = o.model;
+        mh.span_gauss_points = spec.hub_span_gauss_points;
+        hub_modal = rotor.model(x.theta0, mh, spec.elements, spec.modes);
+      } else {
+        hub_modal = {};
+      }
       last_theta0 = x.theta0;
     }
     const response::Controls ctl = trimmed_controls(x, mu, c.rotor.blades);
-    response::ResponseOptions ro;
-    ro.harmonics = o.harmonics;
+    response::ResponseOptions ro = o.response;
+    ro.harmonics = spec.harmonics;
     ro.tolerance = o.inner_tolerance;
-    ro.rtol_min = 1e-12;
+    ro.convergence = response::Convergence::norm;
+    ro.rtol_min = std::min(ro.rtol_min, 1e-12);
     ro.floquet = false;
-    const auto r = response::solve_periodic(*modal.model, ctl, ro, modal.labels, have_warm ? &warm : nullptr);
+    ro.verbose = false;
+    auto r = response::solve_periodic(*modal.model, ctl, ro, modal.labels, have_warm ? &warm : nullptr);
     if (!r.converged) {
-      failed = true;
       failure = "inner response did not converge: " + r.failure;
       return false;
     }
     warm = r.y;
     have_warm = true;
     hubloads::HubLoadOptions ho;
-    ho.azimuth_points = 16 * c.rotor.blades;
-    out = hubloads::compute_hub_loads(c, *modal.model, ctl, r, ho);
+    ho.azimuth_points = spec.hub_azimuth_points;
+    out = hubloads::compute_hub_loads(c, hub_modal.model ? *hub_modal.model : *modal.model, ctl, r, ho);
+    last = std::move(r);
+    last_loads = out;
     return true;
   }
 
   // FT1..FT5 scaled by C_W.
-  bool residuals(const TrimVariables& x, Eigen::VectorXd& f, hubloads::HubLoads* keep = nullptr) {
+  bool residuals(const TrimVariables& x, Eigen::VectorXd& f) {
     hubloads::HubLoads h;
     if (!loads(x, h)) return false;
-    const double CW = c.rotor.weight_coefficient, fA = c.rotor.fuselage_drag_area, hR = c.rotor.fuselage_offset;
-    const double ca = std::cos(x.alpha), sa = std::sin(x.alpha);
-    f.resize(5);
-    f(0) = h.CT + 2 * std::sqrt(mu * mu + x.lambda * x.lambda) * (mu * std::tan(x.alpha) - x.lambda);  // 3.18
-    f(1) = h.CM_roll;                                                                                  // 3.19
-    f(2) = h.CM_pitch - 0.5 * mu * mu * fA * hR * ca + hR * CW * sa;                                   // 3.20
-    f(3) = h.CT * ca + h.CH * sa - CW;                                                                 // 3.21
-    f(4) = h.CT * sa - h.CH * ca - 0.5 * mu * mu * fA;                                                 // 3.22
-    f /= CW;
-    if (keep) *keep = h;
-    return f.allFinite();
+    const auto v = trim_residuals(c, mu, x, h);
+    f = Eigen::Map<const Eigen::VectorXd>(v.data(), 5);
+    if (!f.allFinite()) {
+      failure = "trim residuals are not finite";
+      return false;
+    }
+    return true;
   }
 };
 
 TrimVariables unpack(const Eigen::VectorXd& v) { return {v(0), v(1), v(2), v(3), v(4)}; }
+Eigen::VectorXd pack(const TrimVariables& t) {
+  Eigen::VectorXd x(5);
+  x << t.lambda, t.theta0, t.theta1s, t.theta1c, t.alpha;
+  return x;
+}
 
 struct PowellFunctor {
   using Scalar = double;
@@ -82,12 +130,19 @@ struct PowellFunctor {
   using JacobianType = Eigen::MatrixXd;
   Evaluator* ev;
   std::vector<double>* history;
+  const char* what;
+  double stop_below = 0.0;       // > 0: stop the solver at the first point below this residual norm
+  Eigen::VectorXd* best_x = nullptr;  // that point (with stop_below)
   int inputs() const { return 5; }
   int values() const { return 5; }
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
     if (!ev->residuals(unpack(x), f)) return -1;  // a negative return stops the solver
-    history->push_back(f.norm());
-    if (ev->o.verbose) std::cerr << "  trim evaluation " << ev->count << ": scaled residual " << f.norm() << "\n";
+    if (history) history->push_back(f.norm());
+    if (ev->o.verbose) std::cerr << "  " << what << " trim evaluation " << ev->count << ": scaled residual " << f.norm() << "\n";
+    if (stop_below > 0.0 && f.norm() < stop_below) {
+      *best_x = x;
+      return -1;
+    }
     return 0;
   }
 };
@@ -107,6 +162,74 @@ TrimVariables initial_guess(const Case& c, double mu) {
   return x;
 }
 
+// Powell's hybrid method with forward differences on one evaluator; returns the final x. With
+// stop_below > 0 it stops as soon as the residual norm is below it (the accelerator: its solution is
+// only a starting point, ~1e-3 from the reported model's).
+Eigen::VectorXd powell(Evaluator& ev, Eigen::VectorXd x, int max_evaluations, std::vector<double>* history,
+                       const char* what, double stop_below = 0.0) {
+  Eigen::VectorXd best;
+  PowellFunctor fn{&ev, history, what, stop_below, &best};
+  Eigen::HybridNonLinearSolver<PowellFunctor> solver(fn);
+  solver.parameters.maxfev = max_evaluations;
+  solver.parameters.xtol = 1e-12;
+  solver.parameters.epsfcn = 1e-10;  // forward-difference step ~1e-5 relative (inner norm 1e-9)
+  solver.diag.setConstant(5, 1.0);
+  solver.useExternalScaling = true;
+  solver.solveNumericalDiff(x);
+  return best.size() == 5 ? best : x;
+}
+
+// Forward-difference Jacobian of the scaled residuals at x (f0 = residuals at x). Step 1e-5 in
+// every variable (radians, inflow ratio): 1e4 times the inner tolerance, small against the
+// curvature (trim variables of order 0.01-0.2).
+bool fd_jacobian(Evaluator& ev, const Eigen::VectorXd& x, const Eigen::VectorXd& f0, Eigen::MatrixXd& J) {
+  constexpr double h = 1e-5;
+  J.resize(5, 5);
+  Eigen::VectorXd f;
+  for (int k = 0; k < 5; ++k) {
+    Eigen::VectorXd xp = x;
+    xp(k) += h;
+    if (!ev.residuals(unpack(xp), f)) return false;
+    J.col(k) = (f - f0) / h;
+  }
+  return true;
+}
+
+std::string spec_label(const char* what, const ModelSpec& s) {
+  return fmt::format("{}: {} elements, {} modes, {} harmonics", what, s.elements, s.modes, s.harmonics);
+}
+
+// The smallest mode count >= at_least whose modes (at collective theta0, `elements` elements)
+// contain a lag-, a flap- and a torsion-dominated mode (capped at 3 modes per element and motion).
+int modes_with_all_motions(const response::ModelSource& rotor, int elements, int at_least, double theta0) {
+  const int cap = 3 * (elements + 1) + 3;
+  for (int n = at_least; n <= cap; ++n) {
+    try {
+      const auto ms = rotor.modes(theta0, elements, n);
+      bool lag = false, flap = false, tor = false;
+      for (const auto& m : ms->modes()) {
+        lag |= m.dominant == structure::Motion::lag;
+        flap |= m.dominant == structure::Motion::flap;
+        tor |= m.dominant == structure::Motion::torsion;
+      }
+      if (lag && flap && tor) return n;
+    } catch (const std::exception&) {
+      break;  // fewer modes than requested in this discretization
+    }
+  }
+  return -1;
+}
+
+void finish(FullTrimResult& res, const Evaluator& ev, const Eigen::VectorXd& x, const Eigen::VectorXd& f,
+            double tolerance) {
+  res.x = unpack(x);
+  res.residuals.assign(f.data(), f.data() + f.size());
+  res.residual_norm = f.norm();
+  res.CT = ev.last_loads.CT, res.CH = ev.last_loads.CH, res.CP = ev.last_loads.CP;
+  res.y = ev.last.y;
+  res.converged = f.allFinite() && res.residual_norm < tolerance;
+}
+
 }  // namespace
 
 FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const FullTrimOptions& o,
@@ -114,40 +237,201 @@ FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const Fu
   const Case& c = rotor.rotor_case();
   FullTrimResult res;
   res.mu = mu;
-  Evaluator ev(rotor, mu, o);
+  res.trim_model = o.trim_model;
   const TrimVariables x0 = start ? *start : initial_guess(c, mu);
-  Eigen::VectorXd x(5);
-  x << x0.lambda, x0.theta0, x0.theta1s, x0.theta1c, x0.alpha;
-  PowellFunctor fn{&ev, &res.residual_history};
-  Eigen::HybridNonLinearSolver<PowellFunctor> solver(fn);
-  solver.parameters.maxfev = o.max_evaluations;
-  solver.parameters.xtol = 1e-12;
-  solver.parameters.epsfcn = 1e-10;  // forward-difference step ~1e-5 relative (inner norm 1e-9)
-  solver.diag.setConstant(5, 1.0);
-  solver.useExternalScaling = true;
-  solver.solveNumericalDiff(x);
-  res.response_evaluations = ev.count;
-  res.x = unpack(x);
-  Eigen::VectorXd f;
-  hubloads::HubLoads h;
-  if (ev.failed || !ev.residuals(res.x, f, &h)) {
-    res.failure = ev.failure.empty() ? "trim residuals are not finite" : ev.failure;
+  ModelSpec reduced{o.reduced_elements, o.reduced_modes, o.reduced_harmonics, 16 * c.rotor.blades, 0};
+  const auto t0 = Clock::now();
+
+  if (o.trim_model == TrimModel::reduced) {
+    // The report's trim model (section 3.3.3.3), converged on its own residuals.
+    res.model_label = spec_label("reduced model of section 3.3.3.3 (does not trim the reported model)", reduced);
+    Evaluator ev(rotor, mu, o, reduced);
+    Eigen::VectorXd x = powell(ev, pack(x0), o.max_evaluations, &res.residual_history, "reduced");
+    res.response_evaluations = ev.count;
+    Eigen::VectorXd f;
+    if (!ev.failure.empty() || !ev.residuals(unpack(x), f)) {
+      res.x = unpack(x);
+      res.failure = ev.failure.empty() ? "trim residuals are not finite" : ev.failure;
+      return res;
+    }
+    finish(res, ev, x, f, o.tolerance);
+    res.time_reported_s = seconds_since(t0);
+    if (!res.converged)
+      res.failure = fmt::format("Powell hybrid stopped with scaled residual {:.3e} after {} response evaluations",
+                                res.residual_norm, ev.count);
     return res;
   }
-  res.residuals.assign(f.data(), f.data() + f.size());
-  res.residual_norm = f.norm();
-  res.CT = h.CT, res.CH = h.CH, res.CP = h.CP;
-  res.converged = res.residual_norm < o.tolerance;
-  if (!res.converged)
-    res.failure = "Powell hybrid stopped with scaled residual " + std::to_string(res.residual_norm) + " after " +
-                  std::to_string(ev.count) + " response evaluations";
+
+  // The reported model.
+  ModelSpec rep{o.elements > 0 ? o.elements : c.discretization.elements, o.modes > 0 ? o.modes : c.discretization.modes,
+                o.harmonics > 0 ? o.harmonics : c.discretization.harmonics, 0, o.hub_span_gauss_points};
+  res.model_label = spec_label("reported model", rep);
+  Evaluator ev(rotor, mu, o, rep);
+
+  // 1. Accelerator: the reduced model with the lowest lag, flap and torsion modes. Its Powell
+  //    solution starts the iteration and its Jacobian there is the first Broyden matrix. Skipped
+  //    when it would not be smaller than the reported model.
+  Eigen::VectorXd x = pack(x0);
+  Eigen::MatrixXd J;
+  bool have_J = false, J_fresh = false;
+  reduced.modes = modes_with_all_motions(rotor, reduced.elements, o.reduced_modes, x0.theta0);
+  const bool accelerate = reduced.modes > 0 && reduced.elements <= rep.elements && reduced.modes <= rep.modes &&
+                          reduced.harmonics <= rep.harmonics &&
+                          (reduced.elements < rep.elements || reduced.modes < rep.modes || reduced.harmonics < rep.harmonics);
+  if (accelerate) {
+    Evaluator acc(rotor, mu, o, reduced);
+    const Eigen::VectorXd xa = powell(acc, x, o.max_evaluations, nullptr, "accelerator", 1e-6);
+    Eigen::VectorXd fa;
+    if (acc.failure.empty() && acc.residuals(unpack(xa), fa) && fd_jacobian(acc, xa, fa, J) && J.allFinite()) {
+      x = xa;
+      have_J = true;
+    }
+    // A failed accelerator only costs time: the reported trim starts from the estimate instead.
+    res.accelerator_evaluations = acc.count;
+    if (o.verbose)
+      std::cerr << fmt::format("  accelerator ({}): {} responses, scaled residual {:.3e}\n",
+                               spec_label("reduced", reduced), acc.count, fa.size() == 5 ? fa.norm() : -1.0);
+  }
+  res.time_accelerator_s = seconds_since(t0);
+  const auto t1 = Clock::now();
+
+  // 2. Quasi-Newton (Broyden) on the reported model's residuals, with backtracking; a
+  //    finite-difference Jacobian of the reported model when the Broyden matrix gives no descent.
+  Eigen::VectorXd f;
+  auto fail = [&](const std::string& why) {
+    res.x = unpack(x);
+    res.failure = why;
+    res.response_evaluations = ev.count;
+    res.time_reported_s = seconds_since(t1);
+    return res;
+  };
+  if (!ev.residuals(unpack(x), f)) return fail(ev.failure);
+  res.residual_history.push_back(f.norm());
+  response::ResponseResult best_r = ev.last;
+  hubloads::HubLoads best_h = ev.last_loads;
+  auto log = [&](const char* what) {
+    if (o.verbose) std::cerr << fmt::format("  reported trim {} {}: scaled residual {:.3e}\n", what, ev.count, f.norm());
+  };
+  log("evaluation");
+  // Iterated to 0.1 of the tolerance: a margin of 10 for the reported response, re-solved from this
+  // trim's last response at the same inner tolerance (its residuals differ by ~1e-9).
+  const double aim = 0.1 * o.tolerance;
+  while (f.norm() >= aim) {
+    if (ev.count >= o.max_evaluations && f.norm() < o.tolerance) break;
+    if (ev.count >= o.max_evaluations)
+      return fail(fmt::format("reported-model trim stopped with scaled residual {:.3e} after {} response evaluations",
+                              f.norm(), ev.count));
+    if (!have_J) {
+      if (!fd_jacobian(ev, x, f, J)) return fail(ev.failure);
+      have_J = J_fresh = true;
+      ++res.jacobian_refreshes;
+    }
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
+    if (!lu.isInvertible()) {
+      if (J_fresh) return fail(fmt::format("trim Jacobian singular (rank {} of 5)", lu.rank()));
+      have_J = false;
+      continue;
+    }
+    const Eigen::VectorXd dx = lu.solve(-f);
+    bool accepted = false;
+    double t = 1.0;
+    Eigen::VectorXd xt, ft;
+    for (int ls = 0; ls < 4 && !accepted; ++ls, t *= 0.5) {
+      xt = x + t * dx;
+      if (!ev.residuals(unpack(xt), ft)) {
+        ev.failure.clear();  // an unconvergeable trial point: shorten the step
+        continue;
+      }
+      accepted = ft.norm() < f.norm();
+    }
+    if (!accepted) {
+      if (J_fresh) return fail(fmt::format("no descent along the quasi-Newton step (scaled residual {:.3e})", f.norm()));
+      have_J = false;  // refresh the Jacobian from the reported model and retry
+      continue;
+    }
+    const Eigen::VectorXd s = xt - x, df = ft - f;
+    J += (df - J * s) * s.transpose() / s.squaredNorm();  // Broyden's (good) update
+    J_fresh = false;
+    x = xt, f = ft;
+    best_r = ev.last, best_h = ev.last_loads;
+    res.residual_history.push_back(f.norm());
+    log("evaluation");
+  }
+  ev.last = std::move(best_r), ev.last_loads = best_h;
+  res.response_evaluations = ev.count;
+  finish(res, ev, x, f, o.tolerance);
+  res.time_reported_s = seconds_since(t1);
   return res;
 }
 
 FullTrimResult hover_trim(const response::ModelSource& rotor, const FullTrimOptions& o) {
-  // At mu = 0 the five equations reduce to C_T = C_W with lambda = sqrt(C_T/2) (3.18), zero hub
-  // moments and zero in-plane force: the same Powell solve, started from momentum theory.
-  return full_trim(rotor, 0.0, o);
+  const Case& c = rotor.rotor_case();
+  FullTrimResult res;
+  res.mu = 0.0;
+  res.trim_model = TrimModel::reported;
+  const int E = o.elements > 0 ? o.elements : c.discretization.elements;
+  const int M = o.modes > 0 ? o.modes : c.discretization.modes;
+  res.model_label = fmt::format("reported hover model: {} elements, {} modes, constant-coefficient equilibrium", E, M);
+  const double CW = c.rotor.weight_coefficient;
+  const auto t0 = Clock::now();
+  TrimVariables x = initial_guess(c, 0.0);
+  x.lambda = std::sqrt(CW / 2.0);  // 3.18 at mu = 0 with C_T = C_W
+  x.alpha = x.theta1s = x.theta1c = 0.0;
+  hubloads::HubLoads last;
+  // C_T(theta_0) of the hover equilibrium at the case's discretization.
+  auto thrust = [&](double theta0, double& CT) -> bool {
+    ++res.response_evaluations;
+    const response::ModalModel m = rotor.model(theta0, o.model, E, M);
+    TrimVariables xt = x;
+    xt.theta0 = theta0;
+    const response::Controls ctl = trimmed_controls(xt, 0.0, c.rotor.blades);
+    response::HoverOptions ho;
+    const auto r = response::solve_hover(*m.model, ctl, ho, m.labels, m.weights);
+    if (!r.converged) {
+      res.failure = "hover equilibrium did not converge: " + r.failure;
+      return false;
+    }
+    last = hover_hub_loads(c, *m.model, ctl, r.y0);
+    CT = last.CT;
+    if (o.verbose) std::cerr << fmt::format("  hover trim: theta0 {:.6f} deg, C_T/C_W - 1 = {:.3e}\n", theta0 * 180 / M_PI, CT / CW - 1);
+    return std::isfinite(CT);
+  };
+  // Secant iteration on C_T(theta_0) - C_W; C_T is smooth and nearly linear in theta_0.
+  double th0 = x.theta0, th1 = x.theta0 + 0.01, ct0 = 0, ct1 = 0;
+  if (!thrust(th0, ct0) || !thrust(th1, ct1)) {
+    res.x = x;
+    return res;
+  }
+  res.residual_history.push_back(std::fabs(ct0 / CW - 1)), res.residual_history.push_back(std::fabs(ct1 / CW - 1));
+  // Converged to 1e-3 of the tolerance: the secant step costs one equilibrium (~ms).
+  while (std::fabs(ct1 - CW) / CW >= 1e-3 * o.tolerance) {
+    if (res.response_evaluations >= o.max_evaluations || ct1 == ct0) {
+      res.failure = fmt::format("hover trim: C_T/C_W - 1 = {:.3e} after {} equilibria", ct1 / CW - 1, res.response_evaluations);
+      res.x = x;
+      res.x.theta0 = th1;
+      return res;
+    }
+    const double th2 = th1 - (ct1 - CW) * (th1 - th0) / (ct1 - ct0);
+    th0 = th1, ct0 = ct1, th1 = th2;
+    if (!thrust(th1, ct1)) {
+      res.x = x;
+      res.x.theta0 = th1;
+      return res;
+    }
+    res.residual_history.push_back(std::fabs(ct1 / CW - 1));
+  }
+  x.theta0 = th1;
+  res.x = x;
+  const auto f = trim_residuals(c, 0.0, x, last);
+  res.residuals = f;
+  double n2 = 0;
+  for (double v : f) n2 += v * v;
+  res.residual_norm = std::sqrt(n2);
+  res.CT = last.CT, res.CH = last.CH, res.CP = last.CP;
+  res.converged = res.residual_norm < o.tolerance;
+  if (!res.converged) res.failure = fmt::format("hover trim: scaled residual {:.3e} (hub moments or in-plane force)", res.residual_norm);
+  res.time_reported_s = seconds_since(t0);
+  return res;
 }
 
 }  // namespace hhc::trim

@@ -47,6 +47,12 @@ struct TrimSolution {
   std::vector<double> residual_history;
   std::string failure;                // why it did not converge
   double CT = 0.0, CH = 0.0, CP = 0.0;  // at the trimmed state (CP: full and hover only)
+  // What the trim converged (docs/trim.md, "Trim model"): e.g. "reported model: 5 elements, 6 modes,
+  // 5 harmonics", or the reduced or flap-trim model, labelled as not trimming the reported model.
+  std::string model;
+  bool trims_reported = false;        // the trim equations were converged on the reported model
+  int accelerator_evaluations = 0;    // responses of the reduced accelerator (full trim, reported model)
+  response::FourierSeries y;          // the trim model's response at x (full trim; a warm start)
 };
 
 // A periodic response and the model it was solved on (for hub loads and shapes).
@@ -88,17 +94,19 @@ class RotorAnalysis final : public response::ModelSource {
   const std::vector<std::string>& tuning_notes() const { return notes_; }
 
   // Coupled modes at `collective` (cached), on the case's discretization or another one (the full
-  // trim's reduced model: 2 elements, 4 modes, section 3.3.3.3).
+  // trim's accelerator and the report's reduced trim: 2 elements, 4 or more modes, section 3.3.3.3).
   std::shared_ptr<const structure::ModeSet> modes(double collective) const;
-  std::shared_ptr<const structure::ModeSet> modes(double collective, int elements, int count) const;
+  std::shared_ptr<const structure::ModeSet> modes(double collective, int elements, int count) const override;
 
   // A blade model on the cached modes (ModelSource).
   using response::ModelSource::model;
   response::ModalModel model(double collective, const response::ModelOptions& options, int elements,
                              int count) const override;
 
-  // Trims (sections 3.3.2, 3.3.3, 3.10-3.14). flap: the first flap mode at the case's collective.
-  // full / hover: FullTrimOptions (its `model` is the trim model's aerodynamics).
+  // Trims (sections 3.3.2, 3.3.3, 3.10-3.14). flap: the first flap mode at the case's collective
+  // (reverse flow as options.model.reverse_flow: the 4.29 forms without it). full / hover:
+  // FullTrimOptions (its `model` is the trim model's aerodynamics; trim_model reduced: the report's
+  // reduced model of section 3.3.3.3, in hover the full trim at mu = 0 on it).
   TrimSolution trim(TrimMethod method, double mu, const trim::FullTrimOptions& options = {}) const;
   trim::FullTrimResult full_trim(double mu, const trim::FullTrimOptions& options,
                                  const trim::TrimVariables* start = nullptr) const;
@@ -118,6 +126,8 @@ class RotorAnalysis final : public response::ModelSource {
   // Hub and root loads of a converged response (Chapter V).
   hubloads::HubLoads hub_loads(const ResponseSolution& s, HubQuadrature q = HubQuadrature::eom,
                                const hubloads::HubLoadOptions& options = {}) const;
+  // Hub loads of a converged hover equilibrium (the constant response; trim::hover_hub_loads).
+  hubloads::HubLoads hub_loads(const HoverSolution& s) const;
 
   // The HHC plant theta -> Z at trimmed controls (chapters VIII-XI); it keeps a reference to this
   // analysis, which must outlive it.

@@ -178,8 +178,9 @@ TransferResult transfer_matrix_central(NonlinearPlant& plant, const Eigen::Vecto
 TransferResult transfer_matrix_exact(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
                                                   double load_step_deg = 1e-3, ExactTransferInfo* info = nullptr);
 
-// theta of Eqn 6.92 for theta_HH = amp sin(w psi - phi) on one channel (0 collective, 1 cos psi
-// "lateral" C, 2 sin psi "longitudinal" S; the channels of Eqn 6.88): by 6.91
+// theta of Eqn 6.92 for theta_HH = amp sin(w psi - phi) on one channel (0 collective theta_0, 1 the
+// cos psi channel theta_c, 2 the sin psi channel theta_s; the channels of Eqn 6.88; the report calls
+// sin psi "lateral" and cos psi "longitudinal", docs/hhc.md): by 6.91
 // amp sin(w psi - phi) = amp cos(phi) sin(w psi) - amp sin(phi) cos(w psi).
 Eigen::VectorXd channel_input(int channel, double amp_deg, double phase_deg);
 

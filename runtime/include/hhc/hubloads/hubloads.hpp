@@ -36,6 +36,11 @@ struct HubLoads {
   double CT = 0.0, CP = 0.0, CH = 0.0;
   double CM_pitch = 0.0, CM_roll = 0.0;  // mean hub moments in coefficient form (for trim, Eqn 3.20)
   int blades = 0;
+  // The sampled histories the harmonics are analyzed from (normalized by I_b): azimuth psi (rad) of
+  // the reference blade, the six fixed-frame hub loads (order of `hub`) and the reference blade's
+  // six rotating root loads (order of `root`).
+  std::vector<double> psi;
+  std::array<std::vector<double>, 6> hub_history, root_history;
 };
 
 inline const char* hub_name(int i) {

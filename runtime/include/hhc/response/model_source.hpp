@@ -30,6 +30,8 @@ class ModelSource {
   // The case with its tuned blade (structure::apply_frequency_targets): the one source of every
   // rotor and blade property (hub loads, trim equations, HHC frequency).
   virtual const Case& rotor_case() const = 0;
+  // The coupled modes at `collective` on (elements, count) elements and modes.
+  virtual std::shared_ptr<const structure::ModeSet> modes(double collective, int elements, int count) const = 0;
   // Modes at `collective` (elements, count) and a model with `options` on them.
   virtual ModalModel model(double collective, const ModelOptions& options, int elements, int count) const = 0;
   // The same on the case's discretization.

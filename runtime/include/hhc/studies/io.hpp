@@ -23,6 +23,9 @@ std::string trim_csv(const std::vector<TrimRow>& rows);
 json response_row_json(const ResponseRow& r);
 std::string response_csv(const std::vector<ResponseRow>& rows, int modes);
 std::string floquet_csv(const std::vector<ResponseRow>& rows);
+// hub_history.csv: aero, psi (deg), the six hub loads and the six root loads (over I_b) of the
+// converged responses at advance ratio mu (the HHC advance ratio in hhcsim run).
+std::string hub_history_csv(const std::vector<ResponseRow>& rows, double mu);
 
 json hhc_json(const std::string& case_file, const HhcStudy& h);  // hhc.json
 json open_loop_json(const OpenLoopStudy& s);                    // one entry of hhc_open_loop.json

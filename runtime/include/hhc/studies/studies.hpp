@@ -4,7 +4,9 @@
 //   1. modes at the case's collective;
 //   2. full trim per aerodynamic model and flap trim at each mu;
 //   3. the trimmed periodic response at each mu and aerodynamic model (trimmed with that model):
-//      Floquet exponents, N_b/rev peak-to-peak of the six hub loads, C_T, C_P;
+//      Floquet exponents, N_b/rev peak-to-peak of the six hub loads, C_T, C_P, the trim residuals of
+//      its own loads (a full trim converges this model: each below 1e-6 of C_W, else the row is a
+//      failed "trim check") and the hub-load time history;
 //   4. HHC at the HHC advance ratio: T by 1/3-degree increments (section 8.4) and a 5-iteration
 //      cautious global closed loop with the report's Kalman variances in our units (chapter IX);
 //   4b. per aerodynamic model at the HHC advance ratio: phase sweep (8.2), linearity (8.3) and a
@@ -57,6 +59,8 @@ struct TrimRow {
   double residual_norm = 0.0;
   int evaluations = 0;
   std::string failure;
+  std::string model;          // what the trim converged (analysis::TrimSolution::model)
+  response::FourierSeries y;  // full trim: the reported model's response at the trim (warm start)
 };
 
 struct ResponseRow {
@@ -68,6 +72,10 @@ struct ResponseRow {
   std::vector<response::FloquetExponent> floquet;
   std::array<double, 6> pp{};  // N_b/rev peak-to-peak of the six hub loads (hubloads::hub_name order)
   double CT = 0.0, CP = 0.0;
+  double trim_residual_max = 0.0;  // max |FT1..FT5| / C_W of this response's loads (Eqns 3.18-3.22)
+  // The sampled hub-load history (hubloads::HubLoads::psi, hub_history, root_history; over I_b).
+  std::vector<double> psi;
+  std::array<std::vector<double>, 6> hub_history, root_history;
 };
 // Largest real part among the exponents dominated by generalized coordinate `mode` (1-based; 0: all).
 double max_real(const ResponseRow& r, int mode);
