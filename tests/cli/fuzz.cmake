@@ -6,10 +6,20 @@ find_program(HHC_FUZZ_PYTHON3 NAMES python3 HINTS /usr/bin NO_DEFAULT_PATH)
 if(NOT HHC_FUZZ_PYTHON3)
   find_program(HHC_FUZZ_PYTHON3 python3)
 endif()
+# Under the sanitizers (-DHHC_SANITIZE=ON, scripts/sanitize.sh) every exec'ed tool runs 10-40 times
+# slower: the default fuzzers there take a quarter of the lines (same generator and seed), so that the
+# sanitizer stage stays within CI's budget (docs/robustness.md, section Sanitizers).
+if(HHC_SANITIZE)
+  set(HHC_FUZZ_CLI_COUNT 100)
+  set(HHC_FUZZ_TOOLS_COUNT 75)
+else()
+  set(HHC_FUZZ_CLI_COUNT 400)
+  set(HHC_FUZZ_TOOLS_COUNT 300)
+endif()
 if(TARGET hhcsim AND HHC_FUZZ_PYTHON3)
   add_test(NAME fuzz_cli COMMAND ${HHC_FUZZ_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fuzz_cli.py
-    $<TARGET_FILE:hhcsim> ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/fuzz_cli --count 400)
-  set_tests_properties(fuzz_cli PROPERTIES LABELS "cli;fuzz" TIMEOUT 120)
+    $<TARGET_FILE:hhcsim> ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/fuzz_cli --count ${HHC_FUZZ_CLI_COUNT})
+  set_tests_properties(fuzz_cli PROPERTIES LABELS "cli;fuzz" TIMEOUT 600)
   add_test(NAME fuzz_cli_long COMMAND ${HHC_FUZZ_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fuzz_cli.py
     $<TARGET_FILE:hhcsim> ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/fuzz_cli_long --count 10000 --seed 7)
   set_tests_properties(fuzz_cli_long PROPERTIES LABELS "long;fuzz" TIMEOUT 900)
@@ -27,8 +37,8 @@ endif()
 # full derivations into fresh folders (each then --check'ed).
 if(TARGET hhc-verify AND TARGET hhc-derive AND HHC_FUZZ_PYTHON3)
   add_test(NAME fuzz_tools COMMAND ${HHC_FUZZ_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fuzz_tools.py
-    ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz_tools --count 300)
-  set_tests_properties(fuzz_tools PROPERTIES LABELS "cli;fuzz" TIMEOUT 300)
+    ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz_tools --count ${HHC_FUZZ_TOOLS_COUNT})
+  set_tests_properties(fuzz_tools PROPERTIES LABELS "cli;fuzz" TIMEOUT 600)
   add_test(NAME fuzz_tools_long COMMAND ${HHC_FUZZ_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fuzz_tools.py
     ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz_tools_long --count 20000
     --seed 7 --jobs 2 --derive-runs 4)
