@@ -2,6 +2,8 @@
 //
 //   hhc-verify list [--json]
 //   hhc-verify eval KERNEL --input FILE.json
+//   hhc-verify formulations CASE [--mu LIST] [--aero LIST] [--formulations LIST] [--transfer] [--json]
+//              [--expect FILE] [--record FILE]
 //   hhc-verify jacobians|consistency|ordering [--json] [--samples N] [--seed S] [--tolerance T] [--kernel K]
 //   hhc-verify velocities [--json];  report-equations [--json] [--kernel K] [--terms] [--accept-open]
 //   hhc-verify fingerprints [--json] [--tolerance T] [--kernel K] [--update]
@@ -9,11 +11,13 @@
 // Exit codes: 0 all checks passed; 1 a check failed (or an internal error); 2 bad input (unknown
 // kernel, malformed or incomplete JSON, unknown option). JSON goes to stdout, logs to stderr.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "check_formulations.hpp"
 #include "checks.hpp"
 #include "eval.hpp"
 #include "hhc_common/cleanup.hpp"
@@ -165,6 +169,29 @@ int run(int argc, char** argv) {
   add_common(vel, 0);
   add_common(req, kKernel);
   add_common(fpr, kTolerance | kKernel);
+  hhc::verify::FormulationsOptions fopt;
+  auto* frm = app.add_subcommand(
+      "formulations", "implicit vs ordered end to end: trims, Floquet, N_b/rev hub loads, T of one case side by side");
+  frm->add_option("case", fopt.case_file, "case file (TOML)")->required();
+  frm->add_option("--mu", fopt.mu, "advance ratios (default 0.3)")->expected(1, 20)->check(CLI::Range(0.0, 0.99));
+  frm->add_option("--aero", fopt.aero, "aerodynamic models (default quasisteady unsteady)")
+      ->expected(1, 2)
+      ->check(CLI::IsMember({"quasisteady", "unsteady"}));
+  frm->add_option("--formulations", fopt.formulations,
+                  "formulations (default implicit ordered ordered-report; implicit is the reference and is added "
+                  "when missing; docs/ordering.md lists the attribution ones)")
+      ->expected(1, 40);
+  frm->add_flag("--continuation", fopt.continuation,
+                "start each trim from the same formulation's converged trim at the previous --mu (default: momentum theory)");
+  frm->add_flag("--transfer", fopt.transfer, "also the exact HHC transfer matrix and the linear-optimal HHC input");
+  frm->add_flag("--json", fopt.json, "JSON to stdout (keys: points[] {aero, mu, formulation, converged, trim, floquet, "
+                                     "hub_loads, transfer, relative_to_implicit}, passed)");
+  frm->add_option("--expect", fopt.expect, "recorded values to compare with (exit 1 when one moved by more than the "
+                                           "file's tolerance)");
+  frm->add_option("--record", fopt.record, "write the values --expect compares to this file");
+  frm->add_option("--expect-tolerance", fopt.expect_tolerance,
+                  "tolerance recorded by --record (absolute, in each value's units; default 2e-3)")
+      ->check(CLI::PositiveNumber);
   hhc::cli_rules::tidy(app);  // flags take no value; range messages in %g form (hhc_common/cli.hpp)
   if (const auto unknown = hhc::cli_rules::unknown_subcommand(app, argc, argv)) return bad_input(*unknown);
   if (const auto flag = hhc::cli_rules::flag_given_value(app, argc, argv)) return bad_input(*flag);
@@ -184,6 +211,11 @@ int run(int argc, char** argv) {
     if (*ord) return report("ordering", hhc::verify::check_ordering(opt), as_json, opt.only);
     if (*req) return report("report-equations", hhc::verify::check_report_equations(opt), as_json, opt.only);
     if (*fpr) return report("fingerprints", hhc::verify::check_fingerprints(opt, update), as_json, opt.only);
+    if (*frm) {
+      if (std::find(fopt.formulations.begin(), fopt.formulations.end(), "implicit") == fopt.formulations.end())
+        fopt.formulations.insert(fopt.formulations.begin(), "implicit");
+      return hhc::verify::run_formulations(fopt);
+    }
   } catch (const hhc::io::WriteError& e) {
     std::cerr << "hhc-verify: error: " << e.what() << "\n";
     return e.exit_code();

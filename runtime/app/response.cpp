@@ -167,10 +167,14 @@ TrimOutcome run_trim(const analysis::RotorAnalysis& rotor, double mu, const SimO
 
 nlohmann::ordered_json trim_json(const TrimOutcome& o, double mu) {
   const analysis::TrimSolution& t = o.t;
-  return {{"method", o.method}, {"model", t.model}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg},
-          {"theta1s_deg", t.x.theta1s / kDeg}, {"theta1c_deg", t.x.theta1c / kDeg}, {"lambda", t.x.lambda},
-          {"alpha_deg", t.x.alpha / kDeg}, {"converged", t.converged}, {"residual_norm", t.residual_norm},
-          {"response_evaluations", t.evaluations}, {"accelerator_evaluations", t.accelerator_evaluations}};
+  nlohmann::ordered_json j = {
+      {"method", o.method}, {"model", t.model}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg},
+      {"theta1s_deg", t.x.theta1s / kDeg}, {"theta1c_deg", t.x.theta1c / kDeg}, {"lambda", t.x.lambda},
+      {"alpha_deg", t.x.alpha / kDeg}, {"converged", t.converged}, {"residual_norm", t.residual_norm},
+      {"response_evaluations", t.evaluations}, {"accelerator_evaluations", t.accelerator_evaluations}};
+  // Only when the trim from momentum theory failed and continuation in mu reached it (docs/trim.md).
+  if (!t.continuation.empty()) j["continuation_mu"] = t.continuation;
+  return j;
 }
 
 // The trim equations 3.18-3.22 / C_W evaluated with the reported response's own loads. When the

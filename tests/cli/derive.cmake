@@ -20,6 +20,6 @@ if(TARGET hhc-verify)
   add_test(NAME verify_velocities COMMAND hhc-verify velocities)
   set_tests_properties(verify_jacobians verify_consistency verify_velocities PROPERTIES LABELS "verify")
   add_test(NAME verify_bad_input COMMAND ${CMAKE_COMMAND} -DVERIFY=$<TARGET_FILE:hhc-verify>
-    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/verify_bad -P ${CMAKE_CURRENT_SOURCE_DIR}/scripts/verify_bad_input.cmake)
+    -DCASES=${PROJECT_SOURCE_DIR}/cases -DWORK=${CMAKE_CURRENT_BINARY_DIR}/verify_bad -P ${CMAKE_CURRENT_SOURCE_DIR}/scripts/verify_bad_input.cmake)
   set_tests_properties(verify_bad_input PROPERTIES LABELS "verify")
 endif()

@@ -23,3 +23,15 @@ execute_process(COMMAND ${VERIFY} frobnicate RESULT_VARIABLE rc ERROR_QUIET OUTP
 if(NOT rc EQUAL 2)
   message(FATAL_ERROR "unknown subcommand: expected exit 2, got ${rc}")
 endif()
+# hhc-verify formulations (docs/ordering.md "End to end"): bad case, unknown formulation, bad --expect.
+file(WRITE ${WORK}/bad_case.toml "title = \"bad\"\n")
+expect_2("formulations: missing case" "nope.toml" formulations ${WORK}/nope.toml --aero quasisteady)
+expect_2("formulations: bad case" "bad_case.toml" formulations ${WORK}/bad_case.toml --aero quasisteady)
+expect_2("formulations: unknown formulation" "--formulations: unknown formulation 'sideways'"
+  formulations ${CASES}/soft_inplane.toml --formulations implicit sideways)
+expect_2("formulations: unreadable --expect" "cannot read --expect file"
+  formulations ${CASES}/soft_inplane.toml --expect ${WORK}/nope.json)
+expect_2("formulations: malformed --expect" "malformed.json: malformed JSON"
+  formulations ${CASES}/soft_inplane.toml --expect ${WORK}/malformed.json)
+expect_2("formulations: --expect without values" "key 'values'"
+  formulations ${CASES}/soft_inplane.toml --expect ${WORK}/missing.json)

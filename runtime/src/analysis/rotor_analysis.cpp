@@ -94,6 +94,7 @@ TrimSolution RotorAnalysis::trim(TrimMethod method, double mu, const trim::FullT
   t.trims_reported = r.trim_model == trim::TrimModel::reported;
   t.accelerator_evaluations = r.accelerator_evaluations;
   t.y = r.y;
+  t.continuation = r.continuation;
   return t;
 }
 

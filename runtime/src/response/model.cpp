@@ -29,6 +29,32 @@ const char* to_string(LoadsVariant l) {
   return "?";
 }
 
+std::vector<std::string> formulation_names() {
+  std::vector<std::string> n = {"implicit",        "ordered",          "ordered-report",
+                                "aero-ordered",    "aero-ordered-report", "inertia-ordered",
+                                "inertia-ordered-report"};
+  return n;
+}
+
+void apply_formulation(const std::string& name, ModelOptions& mo) {
+  mo.aero_loads.reset();
+  mo.inertia_loads.reset();
+  if (name == "implicit") mo.loads = LoadsVariant::implicit;
+  else if (name == "ordered") mo.loads = LoadsVariant::ordered;
+  else if (name == "ordered-report") mo.loads = LoadsVariant::ordered_report;
+  else if (name == "aero-ordered" || name == "aero-ordered-report") {
+    mo.loads = LoadsVariant::implicit;
+    mo.aero_loads = name == "aero-ordered" ? LoadsVariant::ordered : LoadsVariant::ordered_report;
+  } else if (name == "inertia-ordered" || name == "inertia-ordered-report") {
+    mo.loads = LoadsVariant::implicit;
+    mo.inertia_loads = name == "inertia-ordered" ? LoadsVariant::ordered : LoadsVariant::ordered_report;
+  } else {
+    std::string all;
+    for (const auto& n : formulation_names()) all += (all.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown formulation '" + name + "' (expected one of: " + all + ")");
+  }
+}
+
 control::PitchValue Controls::root_pitch(double psi) const {
   control::PitchValue p = control::evaluate(hhc, hhc_frequency, psi);
   const double c = std::cos(psi), s = std::sin(psi);
@@ -299,9 +325,9 @@ BladeModel::BladeModel(const Case& c, const Blade& blade, const structure::ModeS
   if (root.pitch_spring) Kroot_ += *root.pitch_spring * phi0 * phi0.transpose();
   C_ = modes.modal_damping();
 
-  k_inertia_ = &inertia_kernel(opt_.loads);
+  k_inertia_ = &inertia_kernel(opt_.inertia_loads.value_or(opt_.loads));
   k_struct_ = &bound<ks::structural>();
-  k_aero_ = &aero_kernel(opt_.aero, opt_.loads);
+  k_aero_ = &aero_kernel(opt_.aero, opt_.aero_loads.value_or(opt_.loads));
 }
 
 namespace {

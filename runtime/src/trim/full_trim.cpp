@@ -232,8 +232,12 @@ void finish(FullTrimResult& res, const Evaluator& ev, const Eigen::VectorXd& x, 
 
 }  // namespace
 
-FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const FullTrimOptions& o,
-                         const TrimVariables* start) {
+namespace {
+
+constexpr double kContinuationStep = 0.05;  // in mu (docs/trim.md, "Continuation in mu")
+
+FullTrimResult full_trim_from(const response::ModelSource& rotor, double mu, const FullTrimOptions& o,
+                              const TrimVariables* start) {
   const Case& c = rotor.rotor_case();
   FullTrimResult res;
   res.mu = mu;
@@ -362,6 +366,40 @@ FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const Fu
   finish(res, ev, x, f, o.tolerance);
   res.time_reported_s = seconds_since(t1);
   return res;
+}
+
+}  // namespace
+
+FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const FullTrimOptions& o,
+                         const TrimVariables* start) {
+  FullTrimResult res = full_trim_from(rotor, mu, o, start);
+  if (res.converged || start || mu <= kContinuationStep) return res;
+  // Continuation in mu (docs/trim.md): from momentum theory the iteration can step into controls
+  // where the response does not converge (the report's ordered aerodynamic loads at mu 0.4, whose
+  // trim lies far from the momentum-theory estimate: docs/ordering.md 6.4). Trim at mu - 3 step,
+  // ..., mu, the first from momentum theory, each next one from the previous trim.
+  std::vector<double> path;
+  for (double m = mu - 3 * kContinuationStep; m < mu - 1e-9; m += kContinuationStep)
+    if (m > 0.0) path.push_back(m);
+  path.push_back(mu);
+  FullTrimResult r;
+  int evaluations = res.response_evaluations, accelerator = res.accelerator_evaluations;
+  TrimVariables x;
+  const TrimVariables* from = nullptr;
+  for (double m : path) {
+    r = full_trim_from(rotor, m, o, from);
+    evaluations += r.response_evaluations, accelerator += r.accelerator_evaluations;
+    if (!r.converged) {
+      res.failure += fmt::format("; continuation in mu failed at mu {:g}: {}", m, r.failure);
+      res.response_evaluations = evaluations, res.accelerator_evaluations = accelerator;
+      return res;
+    }
+    x = r.x;
+    from = &x;
+  }
+  r.response_evaluations = evaluations, r.accelerator_evaluations = accelerator;
+  r.continuation = path;
+  return r;
 }
 
 FullTrimResult hover_trim(const response::ModelSource& rotor, const FullTrimOptions& o) {

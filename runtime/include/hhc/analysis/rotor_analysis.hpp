@@ -53,6 +53,7 @@ struct TrimSolution {
   bool trims_reported = false;        // the trim equations were converged on the reported model
   int accelerator_evaluations = 0;    // responses of the reduced accelerator (full trim, reported model)
   response::FourierSeries y;          // the trim model's response at x (full trim; a warm start)
+  std::vector<double> continuation;   // full trim reached by continuation in mu (trim::FullTrimResult)
 };
 
 // A periodic response and the model it was solved on (for hub loads and shapes).

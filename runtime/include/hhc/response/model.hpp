@@ -18,6 +18,7 @@
 #include <Eigen/Dense>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,18 @@ struct ModelOptions {
                                         // (the hub-load integration of Eqn 5.45 uses 16)
   double typical_section = 0.75;        // x_TS / R of the Ref. 13 formulation
   bool aerodynamics = true;             // false: in vacuum (linearization tests)
+  // `loads` of one kernel family only (the attribution formulations of docs/ordering.md section 6:
+  // e.g. implicit inertia with ordered aerodynamics); unset: `loads`.
+  std::optional<LoadsVariant> aero_loads, inertia_loads;
 };
+
+// The formulations of `hhc-verify formulations` (docs/ordering.md section 6), by name:
+//   implicit | ordered | ordered-report                 the `--loads` variants;
+//   aero-ordered | aero-ordered-report                  ordered aerodynamic, implicit inertia loads;
+//   inertia-ordered | inertia-ordered-report            ordered inertia, implicit aerodynamic loads.
+// Throws std::invalid_argument for any other name (the message lists them).
+void apply_formulation(const std::string& name, ModelOptions& mo);
+std::vector<std::string> formulation_names();
 
 // Flight condition and controls (Eqn 4.1). Angles in radians.
 struct Controls {

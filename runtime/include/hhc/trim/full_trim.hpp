@@ -80,6 +80,9 @@ struct FullTrimResult {
   response::FourierSeries y;      // the trim model's response at x (a warm start for the reported response)
   double time_accelerator_s = 0.0, time_reported_s = 0.0;
   std::string failure;
+  // Non-empty when the trim from momentum theory failed and this trim was reached by continuation
+  // in mu: the advance ratios trimmed in turn (the last is mu); the evaluations count all of them.
+  std::vector<double> continuation;
 };
 
 // The controls of trimmed variables at advance ratio mu: lambda, theta_0, theta_1s, theta_1c, no HHC,
@@ -88,6 +91,8 @@ response::Controls trimmed_controls(const TrimVariables& x, double mu, int blade
 
 // rotor: the modes and models of the tuned rotor (hhc::analysis::RotorAnalysis); each evaluation
 // asks it for the trim model (reported, or the reduced accelerator) at the current theta_0.
+// Without `start`: from momentum theory and, if that fails at mu > 0.05, again by continuation in
+// mu in steps of 0.05 from mu - 0.15 (each trim started from the previous; FullTrimResult::continuation).
 FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const FullTrimOptions& o,
                          const TrimVariables* start = nullptr);
 

@@ -1,0 +1,238 @@
+#!/usr/bin/env python3
+"""Implicit vs ordered end to end (docs/ordering.md, "End to end"): runs
+`hhc-verify formulations CASE --json` for each case, writes the JSON, a Markdown side-by-side table
+and figures (N_b/rev peak-to-peak hub shears, trim and largest Floquet real part vs mu, per
+formulation and aerodynamic model).
+
+  python3 scripts/formulations_study.py --bin build/bin --out docs/figures/formulations \
+      --cases soft_inplane hingeless_offset5 --mu 0.1 0.2 0.3 0.4
+
+Also DIR/CASE_doc_tables.md: the two tables of docs/ordering.md section 6 in its compact form. A point
+that does not converge is listed as not converged; the
+script exits 0 when every run produced its JSON (exit 0 or 3 of hhc-verify), 1 otherwise.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+SHEARS = ["vertical_shear", "lateral_shear", "longitudinal_shear"]
+MOMENTS = ["pitching_moment", "rolling_moment", "yawing_moment"]
+
+
+def run_case(bin_dir, case, mu, aero, formulations, transfer):
+    cmd = [os.path.join(bin_dir, "hhc-verify"), "formulations", case, "--json", "--mu"] + [str(m) for m in mu]
+    cmd += ["--aero"] + aero + ["--formulations"] + formulations
+    if transfer:
+        cmd.append("--transfer")
+    print("formulations_study: " + " ".join(cmd), file=sys.stderr)
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
+    if p.returncode not in (0, 3):
+        raise RuntimeError(f"hhc-verify formulations exited {p.returncode} for {case}")
+    return json.loads(p.stdout)
+
+
+def pct(v):
+    return "—" if v is None else f"{100 * v:+.1f}"
+
+
+def table(result):
+    """Markdown: one row per (aero, mu, formulation)."""
+    cols = ["aero", "mu", "formulation", "theta0 deg", "theta1s deg", "theta1c deg", "max Re(Floquet) /rev"]
+    cols += ["pp " + s.split("_")[0] for s in SHEARS + MOMENTS]
+    cols += ["d vert %", "d lat %", "d long %", "d pitch %", "d roll %", "d yaw %", "d Re max"]
+    has_T = any("transfer" in p for p in result["points"])
+    if has_T:
+        cols += ["d T %"]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for p in result["points"]:
+        row = [p["aero"], f"{p['mu']:g}", p["formulation"]]
+        if not p["converged"]:
+            row += [f"not converged ({p['diagnostics']['stage']})"] + [""] * (len(cols) - 4)
+        else:
+            t = p["trim"]
+            row += [f"{t['theta0_deg']:.3f}", f"{t['theta1s_deg']:.3f}", f"{t['theta1c_deg']:.3f}",
+                    f"{p['floquet_max_real']:.4f}"]
+            row += [f"{p['hub_loads'][k]['peak_to_peak']:.3e}" for k in SHEARS + MOMENTS]
+            d = p.get("relative_to_implicit")
+            if d:
+                row += [pct(d["hub_pp_relative"][k]) for k in SHEARS + MOMENTS]
+                row += [f"{d['floquet_real_max_abs_difference']:.4f}"]
+                if has_T:
+                    row += [pct(d.get("T_relative"))]
+            else:
+                row += [""] * (7 + (1 if has_T else 0))
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+# Attribution (docs/ordering.md "Attribution"): for a base formulation B and a variant V that is B
+# with one part made exact (or, for the report's steps, done the consistent way), the share of B's
+# difference to implicit that the part closes: 1 - m(V) / m(B), for each measure m below.
+ATTRIBUTION = [
+    # (base, variant, what the variant restores)
+    ("ordered", "inertia-ordered", "aerodynamic loads exact (inertia ordered)"),
+    ("ordered", "aero-ordered", "inertia loads exact (aero ordered)"),
+    ("ordered-report", "inertia-ordered-report", "aerodynamic loads exact (inertia report-ordered)"),
+    ("ordered-report", "aero-ordered-report", "inertia loads exact (aero report-ordered)"),
+    ("ordered-report", "ordered", "the report's steps replaced by the consistent rule"),
+]
+MEASURES = [
+    ("Z", "N_b/rev shear vector", lambda d: d["Z_relative"]),
+    ("pp", "largest |relative| pp of the 6 hub loads", lambda d: d["hub_pp_max_abs_relative"]),
+    ("trim", "largest |trim angle change| (deg)",
+     lambda d: max(abs(d["trim_deg"][k]) for k in ("theta0", "theta1s", "theta1c"))),
+    ("alpha", "|shaft angle change| (deg)", lambda d: abs(d["trim_deg"]["alpha"])),
+    ("Floquet", "largest |change of a tracked real part| (/rev)", lambda d: d["floquet_real_max_abs_difference"]),
+    ("T", "||T - T_implicit|| / ||T_implicit||", lambda d: d.get("T_relative")),
+]
+
+
+def attribution(result):
+    pts = {(p["aero"], p["mu"], p["formulation"]): p for p in result["points"]}
+    cols = ["aero", "mu", "base", "restored"] + [f"share of {m[0]}" for m in MEASURES]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for aero in result["aero"]:
+        for mu in result["mu"]:
+            for base, var, what in ATTRIBUTION:
+                b, v = pts.get((aero, mu, base)), pts.get((aero, mu, var))
+                if not b or not v:
+                    continue
+                row = [aero, f"{mu:g}", base, what]
+                if not (b["converged"] and v["converged"]) or "relative_to_implicit" not in b:
+                    row += ["not converged"] + [""] * (len(MEASURES) - 1)
+                else:
+                    for _, _, m in MEASURES:
+                        mb, mv = m(b["relative_to_implicit"]), m(v["relative_to_implicit"])
+                        row.append("—" if mb is None or mv is None or mb == 0 else f"{100 * (1 - mv / mb):.0f} %")
+                lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def doc_tables(result):
+    """The two tables of docs/ordering.md section 6 (6.1 side by side, 6.2 attribution) in its compact
+    form: DIR/doc_tables.md. Only formulations of the side-by-side table appear in 6.1."""
+    def rel(v):
+        return "—" if v is None else f"{100 * v:+.0f}%"
+    cols = ["aero", "mu", "formulation", "theta0 / theta1s / theta1c / alpha (deg)", "max Re /rev",
+            "pp vert / lat / long (/I_b)", "d pp vert / lat / long", "d pp pitch / roll / yaw", "d Re max (/rev)", "d T"]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for p in result["points"]:
+        if p["formulation"] not in ("implicit", "ordered", "ordered-report"):
+            continue
+        row = [p["aero"], f"{p['mu']:g}", p["formulation"]]
+        if not p["converged"]:
+            row += [f"not converged ({p['diagnostics']['stage']}; exit 3)"] + [""] * 6
+        else:
+            t, d = p["trim"], p.get("relative_to_implicit")
+            row += [" / ".join(f"{t[k + '_deg']:.2f}" for k in ("theta0", "theta1s", "theta1c", "alpha")),
+                    f"{p['floquet_max_real']:.4f}",
+                    " / ".join(f"{p['hub_loads'][k]['peak_to_peak']:.2e}" for k in SHEARS)]
+            if d and p["formulation"] != "implicit":
+                row += [" / ".join(rel(d["hub_pp_relative"][k]) for k in g) for g in (SHEARS, MOMENTS)]
+                row += [f"{d['floquet_real_max_abs_difference']:.4f}", rel(d.get("T_relative"))]
+            else:
+                row += [""] * 4
+        lines.append("| " + " | ".join(row) + " |")
+    pts = {(p["aero"], p["mu"], p["formulation"]): p for p in result["points"]}
+    keep = [m for m in MEASURES if m[0] != "trim"]
+    att = ["| aero | base | restored | " + " | ".join(m[0] for m in keep) + " |", "|" + "---|" * (3 + len(keep))]
+    for aero in result["aero"]:
+        for base, var, what in ATTRIBUTION:
+            cells = [[] for _ in keep]
+            for mu in result["mu"]:
+                b, v = pts.get((aero, mu, base)), pts.get((aero, mu, var))
+                ok = b and v and b["converged"] and v["converged"] and "relative_to_implicit" in b
+                for i, (_, _, m) in enumerate(keep):
+                    mb, mv = (m(b["relative_to_implicit"]), m(v["relative_to_implicit"])) if ok else (None, None)
+                    cells[i].append("—" if mb is None or mv is None or mb == 0 else f"{100 * (1 - mv / mb):.0f}")
+            if any(c != "—" for col in cells for c in col):
+                att.append(f"| {aero} | {base} | {what} | " + " | ".join(" / ".join(c) for c in cells) + " |")
+    mus = " / ".join(f"{m:g}" for m in result["mu"])
+    return ("\n".join(lines) + "\n\nShare of the difference to implicit closed (percent, at mu " + mus + "):\n\n"
+            + "\n".join(att) + "\n")
+
+
+def figures(result, name, out):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("formulations_study: matplotlib not installed: no figures", file=sys.stderr)
+        return []
+    files = []
+    aeros = result["aero"]
+    forms = result["formulations"]
+    fig, axes = plt.subplots(len(aeros), 4, figsize=(16, 3.6 * len(aeros)), squeeze=False)
+    for i, aero in enumerate(aeros):
+        for f in forms:
+            pts = [p for p in result["points"] if p["aero"] == aero and p["formulation"] == f and p["converged"]]
+            mu = [p["mu"] for p in pts]
+            for j, k in enumerate(SHEARS):
+                axes[i][j].semilogy(mu, [p["hub_loads"][k]["peak_to_peak"] for p in pts], "o-", label=f)
+                axes[i][j].set_title(f"{aero}: N_b/rev pp {k.replace('_', ' ')} / I_b", fontsize=9)
+            axes[i][3].plot(mu, [p["floquet_max_real"] for p in pts], "o-", label=f)
+            axes[i][3].set_title(f"{aero}: largest Floquet real part (/rev)", fontsize=9)
+        for ax in axes[i]:
+            ax.set_xlabel("mu")
+            ax.grid(True, alpha=0.3)
+        axes[i][0].legend(fontsize=8)
+    fig.suptitle(f"{name}: implicit vs ordered formulations (hhc-verify formulations)")
+    fig.tight_layout()
+    path = os.path.join(out, f"{name}.png")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    files.append(path)
+    return files
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bin", default="build/bin")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--cases", nargs="+", default=["soft_inplane", "hingeless_offset5"])
+    ap.add_argument("--mu", nargs="+", type=float, default=[0.1, 0.2, 0.3, 0.4])
+    ap.add_argument("--aero", nargs="+", default=["quasisteady", "unsteady"])
+    ap.add_argument("--formulations", nargs="+", default=["implicit", "ordered", "ordered-report"])
+    ap.add_argument("--transfer", action="store_true", help="also T (exact) and the linear-optimal HHC input")
+    ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--from-json", action="store_true",
+                    help="re-render the tables and figures from the JSON already in --out (no runs)")
+    a = ap.parse_args()
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    os.makedirs(a.out, exist_ok=True)
+    ok = True
+    md = []
+    for name in a.cases:
+        case = name if name.endswith(".toml") else os.path.join(root, "cases", name + ".toml")
+        stem = os.path.splitext(os.path.basename(case))[0]
+        try:
+            if a.from_json:
+                with open(os.path.join(a.out, f"{stem}.json")) as f:
+                    r = json.load(f)
+            else:
+                r = run_case(a.bin, case, a.mu, a.aero, a.formulations, a.transfer)
+        except (RuntimeError, json.JSONDecodeError, OSError) as e:
+            print(f"formulations_study: {e}", file=sys.stderr)
+            ok = False
+            continue
+        r["case"] = os.path.relpath(case, root)
+        with open(os.path.join(a.out, f"{stem}.json"), "w") as f:
+            json.dump(r, f, indent=1)
+        md.append(f"### {stem}\n\n" + table(r))
+        with open(os.path.join(a.out, f"{stem}_doc_tables.md"), "w") as f:
+            f.write(doc_tables(r))
+        if any(v in r["formulations"] for _, v, _ in ATTRIBUTION if v != "ordered"):
+            md.append(f"#### {stem}: attribution\n\n" + attribution(r))
+        if not a.no_plots:
+            figures(r, stem, a.out)
+    with open(os.path.join(a.out, "table.md"), "w") as f:
+        f.write("\n".join(md))
+    print("\n".join(md))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
