@@ -29,10 +29,14 @@ struct HhcOptions {
   std::string controller = "fixed-gain", mode = "global", objective = "shears";
   std::string aero = "unsteady", apparent_mass = "on";
   std::string convention = "printed";  // sign convention of the HHC input harmonics (plant.hpp)
+  std::string inputs = "hhc";          // control inputs: hhc | ibc:LIST | hhc+ibc:LIST
+  bool retrim = false;                 // re-trim inside the loop with the commanded inputs
   int iterations = 5;
   double step_mu = -1.0;
   int step_iterations = 5;
   double lambda = 1.0, max_amplitude = 0.0;
+  double relaxation = 1.0;                          // relaxed HHC, (0, 1]
+  double t_hat_rotation_deg = 0.0, t_hat_gain = 1.0;  // deliberately wrong T_hat
   std::string noise = "later";
   std::string noise_scale = "1";  // multiplies every Kalman variance (units of Z^2), or "auto"
   std::string transfer = "increments";  // increments | central (the initial T)
@@ -56,14 +60,20 @@ response::ModelOptions model_options(const HhcOptions& o) {
   return mo;
 }
 
-// Full propulsive trim (section 3.3.3) at mu; returns false (and prints the diagnostics) if it fails.
-bool trim_at(const analysis::RotorAnalysis& rotor, double mu, const HhcOptions& o, response::Controls& ctl,
-             nlohmann::ordered_json& trim_j, nlohmann::ordered_json& fail_j) {
+// The full trim's options: the trim on the reported model, the plant's harmonics (0: the case's).
+trim::FullTrimOptions full_trim_options(const HhcOptions& o) {
   trim::FullTrimOptions fo;
   fo.model = model_options(o);
-  fo.harmonics = o.harmonics;  // the reported model: the plant's harmonics (0: the case's)
+  fo.harmonics = o.harmonics;
   fo.verbose = o.verbose;
-  const auto t = rotor.trim(analysis::TrimMethod::full, mu, fo);
+  return fo;
+}
+
+// Full propulsive trim (section 3.3.3) at mu; returns false (and prints the diagnostics) if it fails.
+// x_out: the trimmed variables (the start of --retrim).
+bool trim_at(const analysis::RotorAnalysis& rotor, double mu, const HhcOptions& o, response::Controls& ctl,
+             nlohmann::ordered_json& trim_j, nlohmann::ordered_json& fail_j, trim::TrimVariables* x_out = nullptr) {
+  const auto t = rotor.trim(analysis::TrimMethod::full, mu, full_trim_options(o));
   trim_j = {{"method", "full"}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg}, {"theta1s_deg", t.x.theta1s / kDeg},
             {"theta1c_deg", t.x.theta1c / kDeg}, {"lambda", t.x.lambda}, {"alpha_deg", t.x.alpha / kDeg},
             {"converged", t.converged}, {"residual_norm", t.residual_norm}};
@@ -75,7 +85,16 @@ bool trim_at(const analysis::RotorAnalysis& rotor, double mu, const HhcOptions& 
     return false;
   }
   ctl = rotor.controls(t);
+  if (x_out) *x_out = t.x;
   return true;
+}
+
+control::ControlInputSet parse_inputs(const std::string& spec) {
+  try {
+    return control::ControlInputSet::parse(spec);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("(command line)", "--inputs", e.what());
+  }
 }
 
 hhcloop::PlantOptions plant_options(const HhcOptions& o, const Case& c) {
@@ -84,8 +103,33 @@ hhcloop::PlantOptions plant_options(const HhcOptions& o, const Case& c) {
   po.convention = hhcloop::parse_hhc_convention(o.convention);
   po.response.harmonics = o.harmonics > 0 ? o.harmonics : c.discretization.harmonics;
   po.response.tolerance = o.tolerance;
-  po.objective = o.objective == "shears" ? hhcloop::Objective::shears : hhcloop::Objective::shears_moments;
+  po.objective = hhcloop::parse_objective(o.objective);
+  po.inputs = parse_inputs(o.inputs);
   return po;
+}
+
+// --retrim: the same full trim as the baseline's (on the reported model, RotorAnalysis::full_trim)
+// with the commanded HHC / IBC pitch held fixed, started from the previous trim. The rotor outlives
+// the plant (and so this callback).
+void add_retrim(hhcloop::PlantOptions& po, const analysis::RotorAnalysis& rotor, double mu, const HhcOptions& o,
+                const trim::TrimVariables& start) {
+  auto last = std::make_shared<trim::TrimVariables>(start);
+  po.retrim = [&rotor, mu, fo0 = full_trim_options(o), last](const response::Controls& with, response::Controls& out) {
+    trim::FullTrimOptions fo = fo0;
+    fo.hhc = with.hhc;
+    fo.ibc = with.ibc;
+    const auto t = rotor.full_trim(mu, fo, last.get());
+    if (!t.converged) return false;
+    *last = t.x;
+    out = with;
+    out.lambda = t.x.lambda, out.theta0 = t.x.theta0, out.theta1s = t.x.theta1s, out.theta1c = t.x.theta1c;
+    return true;
+  };
+}
+
+nlohmann::ordered_json trim_controls_json(const response::Controls& t) {
+  return {{"theta0_deg", t.theta0 / kDeg}, {"theta1s_deg", t.theta1s / kDeg}, {"theta1c_deg", t.theta1c / kDeg},
+          {"lambda", t.lambda}};
 }
 
 nlohmann::ordered_json harmonics_json(const hubloads::Harmonics& h) {
@@ -118,8 +162,9 @@ nlohmann::ordered_json eval_json(const hhcloop::PlantEvaluation& e) {
   return j;
 }
 
-std::string csv_header(const std::vector<std::string>& znames, std::size_t nfloquet) {
-  std::string h = "iteration,mu,theta_0s,theta_0c,theta_cs,theta_cc,theta_ss,theta_sc";
+std::string csv_header(const std::vector<std::string>& thnames, const std::vector<std::string>& znames, std::size_t nfloquet) {
+  std::string h = "iteration,mu";
+  for (const auto& t : thnames) h += "," + t;
   for (const auto& z : znames) h += "," + z;
   for (int i = 0; i < 6; ++i) h += std::string(",pp_") + hubloads::hub_name(i);
   h += ",CT,CP";
@@ -175,12 +220,29 @@ int run_hhc(const HhcOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const hhcloop::ControllerKind kind = hhcloop::parse_controller(o.controller);  // InputError -> exit 2
   const double noise_scale = parse_noise_scale(o.noise_scale);                   // 0: auto
+  const control::ControlInputSet inputs = parse_inputs(o.inputs);
+  if (!inputs.is_full_hhc() && o.max_amplitude > 0.0)
+    throw InputError("(command line)", "--max-amplitude-deg", "the amplitude limit applies to --inputs hhc only");
+  if (o.retrim && o.step_mu > 0.0)
+    throw InputError("(command line)", "--retrim", "not with --step-mu (the re-trim is at --mu)");
+  if (!inputs.is_full_hhc() && noise_scale == 0.0)
+    throw InputError("(command line)", "--noise-scale", "auto needs --inputs hhc (Tables 8.1, 8.2 are 6 x 6)");
+  if (!control::valid_relaxation(o.relaxation))
+    throw InputError("(command line)", "--relaxation", fmt::format("a number in (0, 1], got {}", o.relaxation));
+  if (!std::isfinite(o.t_hat_rotation_deg))
+    throw InputError("(command line)", "--t-hat-rotation-deg", "a finite angle in degrees");
+  if (!(o.t_hat_gain > 0.0) || !std::isfinite(o.t_hat_gain))
+    throw InputError("(command line)", "--t-hat-gain", fmt::format("a finite number > 0, got {}", o.t_hat_gain));
   const analysis::RotorAnalysis rotor(load_case(o.case_file));
+  const Case& c = rotor.rotor_case();
   response::Controls ctl;
+  trim::TrimVariables x0;
   nlohmann::ordered_json trim_j, fail_j;
   if (o.verbose) std::cerr << fmt::format("hhcsim hhc: full trim at mu {}\n", o.mu);
-  if (!trim_at(rotor, o.mu, o, ctl, trim_j, fail_j)) return not_converged(o, fail_j, "trim did not converge");
-  const auto plant_ptr = rotor.plant(ctl, plant_options(o, rotor.rotor_case()));
+  if (!trim_at(rotor, o.mu, o, ctl, trim_j, fail_j, &x0)) return not_converged(o, fail_j, "trim did not converge");
+  hhcloop::PlantOptions popt = plant_options(o, c);
+  if (o.retrim) add_retrim(popt, rotor, o.mu, o, x0);
+  const auto plant_ptr = rotor.plant(ctl, popt);
   hhcloop::NonlinearPlant& plant = *plant_ptr;
   hhcloop::ClosedLoopOptions lo;
   lo.controller = kind;
@@ -193,7 +255,10 @@ int run_hhc(const HhcOptions& o) {
     lo.noise_in_report_units = true;
   lo.lambda = o.lambda;
   lo.max_amplitude_deg = o.max_amplitude;
-  const auto znames = hhcloop::measurement_names(plant.options().objective);
+  lo.relaxation = o.relaxation;
+  lo.t_hat_rotation_deg = o.t_hat_rotation_deg;
+  lo.t_hat_gain = o.t_hat_gain;
+  const auto znames = hhcloop::measurement_names(plant.options().objective, c.rotor.blades);
   hhcloop::ClosedLoopResult res;
   std::vector<control::IterationRecord> step_records;
   std::vector<hhcloop::PlantEvaluation> step_evals;
@@ -201,7 +266,7 @@ int run_hhc(const HhcOptions& o) {
   Eigen::MatrixXd T_central;
   if (o.transfer == "central") {
     if (o.verbose) std::cerr << "hhcsim hhc: initial T by central differences\n";
-    const auto cen = hhcloop::transfer_matrix_central(plant, Eigen::VectorXd::Zero(6), o.central_step);
+    const auto cen = hhcloop::transfer_matrix_central(plant, Eigen::VectorXd::Zero(inputs.size()), o.central_step);
     if (!cen.converged) return not_converged(o, response_failure(cen.diagnostics), cen.diagnostics.failure);
     T_central = cen.T;
     res = hhcloop::run_closed_loop(plant, lo, &T_central);
@@ -238,7 +303,39 @@ int run_hhc(const HhcOptions& o) {
                 {"T", "Z per degree"}};
   j["trim"] = trim_j;
   j["measurement_names"] = znames;
+  if (!inputs.is_full_hhc() || o.retrim) {
+    // Individual blade control / re-trim (beyond the report): the input set and, with --retrim,
+    // the trim of each iteration against the baseline trim.
+    j["inputs"] = {{"spec", inputs.spec()}, {"names", inputs.names()}, {"retrim", o.retrim}};
+    j["units"]["theta"] = "deg, in the order of inputs.names (HHC of Eqn 6.92, ibc_Ns/ibc_Nc: N/rev rotating-frame pitch)";
+  }
   j["T_initial"] = matrix_json(res.T_initial);
+  if (o.relaxation != 1.0 || o.t_hat_rotation_deg != 0.0 || o.t_hat_gain != 1.0) {
+    // Relaxed HHC / wrong T_hat (beyond the report): the controllers' T_hat and, for the fixed-gain
+    // controller, the predicted convergence of (I - alpha K T) with T = T_initial (docs/hhc.md 10).
+    j["relaxation"] = {{"alpha", o.relaxation}, {"t_hat_rotation_deg", o.t_hat_rotation_deg}, {"t_hat_gain", o.t_hat_gain}};
+    j["relaxation"]["T_hat"] = matrix_json(res.T_hat);
+    if (kind == hhcloop::ControllerKind::fixed_gain) {
+      const int m = static_cast<int>(res.T_hat.rows()), n = static_cast<int>(res.T_hat.cols());
+      const auto pr = control::predict_relaxation(
+          control::fixed_gain_iteration_matrix(res.T_hat, res.T_initial, control::Weights::vibration_only(m, n)));
+      j["relaxation"]["prediction"] = {{"small_alpha_converges", pr.small_alpha_converges}, {"alpha_max", pr.alpha_max},
+                                       {"spectral_radius", pr.spectral_radius(o.relaxation)},
+                                       {"converges", pr.converges(o.relaxation)}, {"alpha_best", pr.alpha_best},
+                                       {"rho_best", pr.rho_best}};
+    }
+    // |Z(i)| / |Z(0)| in percent and the first iteration at or below 5 %.
+    nlohmann::ordered_json pc = nlohmann::ordered_json::array();
+    int first5 = -1;
+    const double z0 = res.evaluations.front().Z.norm();
+    for (std::size_t i = 0; i < res.evaluations.size(); ++i) {
+      const double r = z0 > 0 ? 100.0 * res.evaluations[i].Z.norm() / z0 : 0.0;
+      pc.push_back(r);
+      if (first5 < 0 && r <= 5.0) first5 = static_cast<int>(i);
+    }
+    j["relaxation"]["Z_norm_percent_of_baseline"] = pc;
+    j["relaxation"]["first_iteration_at_5_percent"] = first5 < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(first5);
+  }
   j["noise_scale_applied"] = res.noise_scale;
   nlohmann::ordered_json its = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < res.evaluations.size(); ++i) {
@@ -247,6 +344,7 @@ int run_hhc(const HhcOptions& o) {
     e["control_status"] = control::to_string(res.records[i].control_status);
     e["update_status"] = control::to_string(res.records[i].update_status);
     e["cost"] = res.records[i].cost;
+    if (o.retrim) e["trim"] = trim_controls_json(res.evaluations[i].trim);
     its.push_back(e);
   }
   j["iterations"] = its;
@@ -279,7 +377,7 @@ int run_hhc(const HhcOptions& o) {
                    {"responses_s", responses_s}};
   }
   if (!o.csv.empty()) {
-    std::string csv = csv_header(znames, res.evaluations.front().floquet.size());
+    std::string csv = csv_header(inputs.names(), znames, res.evaluations.front().floquet.size());
     for (std::size_t i = 0; i < res.evaluations.size(); ++i) csv += csv_row(static_cast<int>(i), res.evaluations[i]);
     for (std::size_t i = 0; i < step_evals.size(); ++i)
       csv += csv_row(static_cast<int>(res.evaluations.size() + i), step_evals[i]);
@@ -290,10 +388,10 @@ int run_hhc(const HhcOptions& o) {
   } else {
     for (std::size_t i = 0; i < res.evaluations.size(); ++i) {
       const auto& e = res.evaluations[i];
-      std::cout << fmt::format("iteration {}: theta [{:.3f} {:.3f} {:.3f} {:.3f} {:.3f} {:.3f}] deg  pp shears {:.4e} {:.4e} {:.4e}\n",
-                               i, e.theta_deg(0), e.theta_deg(1), e.theta_deg(2), e.theta_deg(3), e.theta_deg(4),
-                               e.theta_deg(5), e.loads.hub[0].peak_to_peak, e.loads.hub[1].peak_to_peak,
-                               e.loads.hub[2].peak_to_peak);
+      std::string th;
+      for (Eigen::Index k = 0; k < e.theta_deg.size(); ++k) th += fmt::format("{}{:.3f}", k ? " " : "", e.theta_deg(k));
+      std::cout << fmt::format("iteration {}: theta [{}] deg  pp shears {:.4e} {:.4e} {:.4e}\n", i, th,
+                               e.loads.hub[0].peak_to_peak, e.loads.hub[1].peak_to_peak, e.loads.hub[2].peak_to_peak);
     }
   }
   return 0;
@@ -344,18 +442,23 @@ int run_open(const HhcOptions& o) {
   const analysis::RotorAnalysis rotor(load_case(o.case_file));
   response::Controls ctl;
   nlohmann::ordered_json trim_j, fail_j;
+  const control::ControlInputSet inputs = parse_inputs(o.inputs);
+  if (!inputs.is_full_hhc() && o.study != "transfer")
+    throw InputError("(command line)", "--inputs", "the phase and linearity studies need --inputs hhc");
+  const Case& c = rotor.rotor_case();
   if (!trim_at(rotor, o.mu, o, ctl, trim_j, fail_j)) return not_converged(o, fail_j, "trim did not converge");
-  const auto plant_ptr = rotor.plant(ctl, plant_options(o, rotor.rotor_case()));
+  const auto plant_ptr = rotor.plant(ctl, plant_options(o, c));
   hhcloop::NonlinearPlant& plant = *plant_ptr;
   nlohmann::ordered_json j;
   j["case"] = o.case_file;
   j["mu"] = o.mu;
   j["converged"] = true;
   j["study"] = o.study;
+  if (!inputs.is_full_hhc()) j["inputs"] = {{"spec", inputs.spec()}, {"names", inputs.names()}};
   j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"convention", o.convention}};
   j["trim"] = trim_j;
-  j["measurement_names"] = hhcloop::measurement_names(plant.options().objective);
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  j["measurement_names"] = hhcloop::measurement_names(plant.options().objective, c.rotor.blades);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(inputs.size());
   std::string csv;
   // The first response that does not converge ends the study (exit 3 with its diagnostics).
   const auto failed = [&](const hhcloop::PlantFailure& f) { return not_converged(o, response_failure(f), f.failure); };
@@ -369,7 +472,7 @@ int run_open(const HhcOptions& o) {
       const double t_inc = since(t0);
       j["Z_baseline"] = vec(inc.Z_base);
       j["T_increments"] = matrix_json(inc.T);
-      j["block_form"] = block_form_json(inc.T);
+      if (inputs.is_full_hhc() && inc.T.rows() % 2 == 0) j["block_form"] = block_form_json(inc.T);
       t0 = Clock::now();
       const auto cen = hhcloop::transfer_matrix_central(plant, zero, o.central_step);
       if (!cen.converged) return failed(cen.diagnostics);
@@ -459,8 +562,12 @@ void add_common(CLI::App* s, HhcOptions& o) {
   s->add_option("--convention", o.convention,
                 "sign of the HHC cosine harmonics: printed (Eqn 6.88) | report (the form of Tables 8.1, 8.2)")
       ->check(CLI::IsMember({"printed", "report"}));
-  s->add_option("--objective", o.objective, "shears (Eqn 6.93) | shears-moments (Eqn 10.2)")
-      ->check(CLI::IsMember({"shears", "shears-moments"}));
+  s->add_option("--objective", o.objective,
+                "shears (Eqn 6.93) | shears-moments (Eqn 10.2) | root-shears (rotating root shears at N_b-1, N_b, N_b+1 /rev)")
+      ->check(CLI::IsMember({"shears", "shears-moments", "root-shears"}));
+  s->add_option("--inputs", o.inputs,
+                "control inputs (beyond the report for IBC): hhc (Eqn 6.92) | ibc:LIST | hhc+ibc:LIST, LIST of rotating-frame "
+                "pitch harmonics like 2-6 or 2,3,5 (sine and cosine of each)");
   s->add_option("--tolerance", o.tolerance, "N_c of Eqn 3.38 for each response")->check(CLI::PositiveNumber);
   s->add_option("--harmonics", o.harmonics, "harmonics of the response (default: the case's)")->check(CLI::Range(1, 30));
   s->add_option("--central-step", o.central_step, "increment of the central-difference T, deg")->check(CLI::PositiveNumber);
@@ -486,9 +593,16 @@ void register_hhc(CLI::App& app, Action& action) {
                 "multiply every Kalman variance by this number (the report's values in other units of Z, T); "
                 "auto: by (||T|| / ||T of Table 8.1 or 8.2||)^2");
   h->add_option("--max-amplitude-deg", ho->max_amplitude, "limit each HHC channel amplitude (0: none)")->check(CLI::NonNegativeNumber);
+  h->add_option("--relaxation", ho->relaxation,
+                "relaxed HHC (beyond the report): theta += ALPHA (theta_opt - theta), ALPHA in (0, 1]; 1: the report's");
+  h->add_option("--t-hat-rotation-deg", ho->t_hat_rotation_deg,
+                "robustness study: rotate every input channel of the controllers' T_hat by this phase (deg)");
+  h->add_option("--t-hat-gain", ho->t_hat_gain, "robustness study: multiply the controllers' T_hat by this factor (> 0)");
   h->add_option("--transfer", ho->transfer, "initial T: increments (1/3 deg, section 8.4) | central")
       ->check(CLI::IsMember({"increments", "central"}));
   h->add_flag("--timing", ho->timing, "add timing.{total_s, responses_s}");
+  h->add_flag("--retrim", ho->retrim,
+              "re-trim the rotor (full trim) with the commanded HHC / IBC pitch before every response (beyond the report)");
   h->callback([ho, &action]() { action = [ho]() { return run_hhc(*ho); }; });
 
   auto oo = std::make_shared<HhcOptions>();

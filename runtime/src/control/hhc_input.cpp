@@ -171,4 +171,157 @@ bool apply_amplitude_limit(const HhcInputLayout& layout, const AmplitudeLimit& l
   return true;
 }
 
+// ------------------------------------------------------------------ individual blade control
+PitchValue evaluate(const IbcInput& in, double psi) {
+  PitchValue v;
+  for (const IbcHarmonic& h : in) {
+    const Harmonic f = sine_cosine(h.s, h.c, static_cast<double>(h.order), psi);
+    v.theta += f.f;
+    v.dtheta += f.d;
+    v.ddtheta += f.dd;
+  }
+  return v;
+}
+
+std::string ControlInput::name() const {
+  if (kind == Kind::hhc) return component_name(component);
+  return "ibc_" + std::to_string(order) + (kind == Kind::ibc_sin ? "s" : "c");
+}
+
+ControlInputSet ControlInputSet::hhc() {
+  return ControlInputSet({HhcComponent::k0s, HhcComponent::k0c, HhcComponent::kcs, HhcComponent::kcc,
+                          HhcComponent::kss, HhcComponent::ksc},
+                         {});
+}
+
+ControlInputSet::ControlInputSet(std::vector<HhcComponent> hhc_components, std::vector<int> ibc_orders)
+    : orders_(std::move(ibc_orders)), layout_(hhc_components) {
+  for (HhcComponent c : hhc_components) inputs_.push_back({ControlInput::Kind::hhc, c, 0});
+  for (std::size_t i = 0; i < orders_.size(); ++i) {
+    if (orders_[i] < 1) throw std::invalid_argument("ControlInputSet: IBC orders must be >= 1");
+    for (std::size_t j = 0; j < i; ++j)
+      if (orders_[j] == orders_[i])
+        throw std::invalid_argument("ControlInputSet: IBC order " + std::to_string(orders_[i]) + " given twice");
+    inputs_.push_back({ControlInput::Kind::ibc_sin, HhcComponent::k0s, orders_[i]});
+    inputs_.push_back({ControlInput::Kind::ibc_cos, HhcComponent::k0s, orders_[i]});
+  }
+  if (inputs_.empty()) throw std::invalid_argument("ControlInputSet: no inputs");
+}
+
+namespace {
+std::vector<int> parse_orders(const std::string& list) {
+  const std::string expect = "IBC orders as a list like 2-6 or 2,3,5 (integers 1..20), got '" + list + "'";
+  std::vector<int> out;
+  std::size_t pos = 0;
+  auto number = [&](std::size_t& p) {
+    std::size_t q = p;
+    while (q < list.size() && list[q] >= '0' && list[q] <= '9') ++q;
+    if (q == p || q - p > 2) throw std::invalid_argument(expect);
+    const int v = std::stoi(list.substr(p, q - p));
+    p = q;
+    if (v < 1 || v > 20) throw std::invalid_argument(expect);
+    return v;
+  };
+  while (true) {
+    const int a = number(pos);
+    int b = a;
+    if (pos < list.size() && list[pos] == '-') {
+      ++pos;
+      b = number(pos);
+      if (b < a) throw std::invalid_argument(expect);
+    }
+    for (int k = a; k <= b; ++k) out.push_back(k);
+    if (pos == list.size()) break;
+    if (list[pos] != ',') throw std::invalid_argument(expect);
+    ++pos;
+  }
+  return out;
+}
+}  // namespace
+
+ControlInputSet ControlInputSet::parse(const std::string& spec) {
+  const std::vector<HhcComponent> all = {HhcComponent::k0s, HhcComponent::k0c, HhcComponent::kcs,
+                                         HhcComponent::kcc, HhcComponent::kss, HhcComponent::ksc};
+  const std::string expect = "hhc | ibc:LIST | hhc+ibc:LIST (LIST like 2-6 or 2,3,5), got '" + spec + "'";
+  if (spec == "hhc") return hhc();
+  std::vector<HhcComponent> comps;
+  std::string rest;
+  if (spec.rfind("hhc+ibc:", 0) == 0) {
+    comps = all;
+    rest = spec.substr(8);
+  } else if (spec.rfind("ibc:", 0) == 0) {
+    rest = spec.substr(4);
+  } else {
+    throw std::invalid_argument(expect);
+  }
+  try {
+    return ControlInputSet(comps, parse_orders(rest));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (" + expect + ")");
+  }
+}
+
+std::vector<std::string> ControlInputSet::names() const {
+  std::vector<std::string> n;
+  for (const auto& i : inputs_) n.push_back(i.name());
+  return n;
+}
+
+std::string ControlInputSet::spec() const {
+  std::string s = layout_.size() == 6 ? "hhc" : "";
+  if (layout_.size() != 6 && layout_.size() != 0) return "(custom)";
+  if (orders_.empty()) return s;
+  s += s.empty() ? "ibc:" : "+ibc:";
+  for (std::size_t i = 0; i < orders_.size(); ++i) s += (i ? "," : "") + std::to_string(orders_[i]);
+  return s;
+}
+
+void ControlInputSet::apply(const Eigen::VectorXd& theta, SineCosineInput& hhc, IbcInput& ibc) const {
+  if (theta.size() != size()) throw std::invalid_argument("ControlInputSet::apply: theta has " +
+                                                          std::to_string(theta.size()) + " entries, expected " +
+                                                          std::to_string(size()));
+  const int nh = layout_.size();
+  hhc = nh > 0 ? layout_.unpack(theta.head(nh)) : SineCosineInput{};
+  ibc.clear();
+  for (std::size_t k = 0; k < orders_.size(); ++k) {
+    const Eigen::Index i = nh + 2 * static_cast<Eigen::Index>(k);
+    ibc.push_back({orders_[k], theta(i), theta(i + 1)});
+  }
+}
+
+PitchValue ControlInputSet::pitch(const Eigen::VectorXd& theta, double omega_hh, double psi) const {
+  SineCosineInput h;
+  IbcInput b;
+  apply(theta, h, b);
+  PitchValue v = evaluate(h, omega_hh, psi);
+  const PitchValue w = evaluate(b, psi);
+  v.theta += w.theta;
+  v.dtheta += w.dtheta;
+  v.ddtheta += w.ddtheta;
+  return v;
+}
+
+Eigen::VectorXd ControlInputSet::report_convention_signs() const {
+  Eigen::VectorXd s = Eigen::VectorXd::Ones(size());
+  for (int i = 0; i < size(); ++i) {
+    const ControlInput& in = inputs_[static_cast<std::size_t>(i)];
+    if (in.kind == ControlInput::Kind::hhc &&
+        (in.component == HhcComponent::k0c || in.component == HhcComponent::kcc || in.component == HhcComponent::ksc))
+      s(i) = -1.0;
+  }
+  return s;
+}
+
+Eigen::MatrixXd hhc_to_ibc_matrix() {
+  // Rows: s_{N-1}, c_{N-1}, s_N, c_N, s_{N+1}, c_{N+1}; columns: 0s, 0c, cs, cc, ss, sc.
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(6, 6);
+  M(0, 2) = 0.5, M(0, 5) = -0.5;  // sin(w psi) cos psi, cos(w psi) sin psi -> sin((w-1) psi)
+  M(1, 3) = 0.5, M(1, 4) = 0.5;   // cos(w psi) cos psi, sin(w psi) sin psi -> cos((w-1) psi)
+  M(2, 0) = 1.0;
+  M(3, 1) = 1.0;
+  M(4, 2) = 0.5, M(4, 5) = 0.5;
+  M(5, 3) = 0.5, M(5, 4) = -0.5;
+  return M;
+}
+
 }  // namespace hhc::control

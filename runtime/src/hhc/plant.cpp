@@ -24,18 +24,47 @@ Eigen::VectorXd measure_or_unwind(NonlinearPlant& plant, const Eigen::VectorXd& 
 }
 }  // namespace
 
-int measurement_size(Objective o) { return o == Objective::shears ? 6 : 12; }
+int measurement_size(Objective o) { return o == Objective::shears ? 6 : o == Objective::shears_moments ? 12 : 18; }
 
-std::vector<std::string> measurement_names(Objective o) {
-  std::vector<std::string> n = {"s_vt_s4", "s_vt_c4", "s_lt_s4", "s_lt_c4", "s_ln_s4", "s_ln_c4"};
+std::vector<std::string> measurement_names(Objective o, int n_blades) {
+  std::vector<std::string> n;
+  if (o == Objective::root_shears) {
+    for (const char* l : {"r_ax", "r_cw", "r_vt"})
+      for (int h = n_blades - 1; h <= n_blades + 1; ++h)
+        for (const char* sc : {"s", "c"}) n.push_back(std::string(l) + "_" + sc + std::to_string(h));
+    return n;
+  }
+  n = {"s_vt_s4", "s_vt_c4", "s_lt_s4", "s_lt_c4", "s_ln_s4", "s_ln_c4"};
   if (o == Objective::shears_moments)
     for (const char* s : {"m_pt_s4", "m_pt_c4", "m_rl_s4", "m_rl_c4", "m_yw_s4", "m_yw_c4"}) n.emplace_back(s);
   return n;
 }
 
+Objective parse_objective(const std::string& s) {
+  if (s == "shears") return Objective::shears;
+  if (s == "shears-moments") return Objective::shears_moments;
+  if (s == "root-shears") return Objective::root_shears;
+  throw InputError("(command line)", "--objective", "shears | shears-moments | root-shears, got '" + s + "'");
+}
+
 Eigen::VectorXd measure_harmonics(const hubloads::HubLoads& loads, Objective o) {
   const int m = measurement_size(o);
   Eigen::VectorXd Z(m);
+  if (o == Objective::root_shears) {
+    const int nb = loads.blades;
+    int r = 0;
+    for (int i = 0; i < 3; ++i) {
+      const auto& h = loads.root[static_cast<std::size_t>(i)];
+      for (int k = nb - 1; k <= nb + 1; ++k) {
+        if (k < 1 || static_cast<std::size_t>(k) > h.sin.size())
+          throw std::invalid_argument("measure_harmonics: root loads lack harmonic " + std::to_string(k) +
+                                      " (raise the hub-load harmonics NHR)");
+        Z(r++) = h.sin[static_cast<std::size_t>(k - 1)];
+        Z(r++) = h.cos[static_cast<std::size_t>(k - 1)];
+      }
+    }
+    return Z;
+  }
   for (int i = 0; i < m / 2; ++i) {
     const auto& h = loads.hub[static_cast<std::size_t>(i)];
     Z(2 * i) = h.nb_sin;
@@ -74,6 +103,7 @@ NonlinearPlant::NonlinearPlant(const response::ModelSource& rotor, const respons
                                PlantOptions options)
     : rotor_(&rotor), case_(rotor.rotor_case()), trim_(trimmed), opt_(std::move(options)) {
   trim_.hhc = {};
+  trim_.ibc.clear();
   trim_.hhc_frequency = control::default_hhc_frequency(case_.rotor.blades);
   build_models();
 }
@@ -88,6 +118,7 @@ void NonlinearPlant::build_models() {
 void NonlinearPlant::set_trim(const response::Controls& trimmed) {
   trim_ = trimmed;
   trim_.hhc = {};
+  trim_.ibc.clear();
   trim_.hhc_frequency = control::default_hhc_frequency(case_.rotor.blades);
   build_models();
 }
@@ -107,24 +138,49 @@ bool NonlinearPlant::solve(const response::Controls& ctl, const Eigen::VectorXd&
   return true;
 }
 
-const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg) {
-  if (theta_deg.size() != 6) throw std::invalid_argument("NonlinearPlant: theta must have 6 entries (Eqn 6.92)");
-  const auto t0 = std::chrono::steady_clock::now();
+Eigen::VectorXd NonlinearPlant::physical_theta_deg(const Eigen::VectorXd& theta_deg) const {
+  if (theta_deg.size() != opt_.inputs.size())
+    throw std::invalid_argument("NonlinearPlant: theta has " + std::to_string(theta_deg.size()) + " entries, the inputs " +
+                                std::to_string(opt_.inputs.size()));
+  if (opt_.convention == HhcConvention::printed) return theta_deg;
+  return theta_deg.cwiseProduct(opt_.inputs.report_convention_signs());
+}
+
+response::Controls NonlinearPlant::controls_at(const Eigen::VectorXd& physical_deg) const {
   response::Controls ctl = trim_;
-  const control::HhcInputLayout layout;
-  ctl.hhc = layout.unpack(to_printed(theta_deg, opt_.convention) * kDeg);
-  response::ResponseResult r;
-  PlantFailure failure;
-  if (!solve(ctl, theta_deg, r, failure)) {
+  opt_.inputs.apply(physical_deg * kDeg, ctl.hhc, ctl.ibc);
+  return ctl;
+}
+
+const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto failed = [&](PlantFailure failure, int iterations) -> const PlantEvaluation& {
     failed_ = PlantEvaluation{};
     failed_.theta_deg = theta_deg;
     failed_.mu = trim_.mu;
-    failed_.response_iterations = r.iterations;
+    failed_.trim = trim_;
+    failed_.response_iterations = iterations;
     failed_.converged = false;
     failed_.diagnostics = std::move(failure);
     failed_.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return failed_;
+  };
+  const Eigen::VectorXd physical = physical_theta_deg(theta_deg);
+  if (opt_.retrim) {
+    response::Controls trimmed;
+    if (!opt_.retrim(controls_at(physical), trimmed))
+      return failed({"re-trim with the commanded pitch inputs did not converge", {}, theta_deg}, 0);
+    trimmed.hhc = {};
+    trimmed.ibc.clear();
+    trimmed.hhc_frequency = trim_.hhc_frequency;
+    const bool moved = trimmed.theta0 != trim_.theta0;
+    trim_ = trimmed;
+    if (moved) build_models();  // modes at the new collective (cold start)
   }
+  const response::Controls ctl = controls_at(physical);
+  response::ResponseResult r;
+  PlantFailure failure;
+  if (!solve(ctl, theta_deg, r, failure)) return failed(std::move(failure), r.iterations);
   PlantEvaluation e;
   e.theta_deg = theta_deg;
   e.loads = hubloads::compute_hub_loads(case_, *modal_.model, ctl, r);
@@ -132,6 +188,7 @@ const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg
   e.floquet = r.floquet;
   e.response_iterations = r.iterations;
   e.mu = trim_.mu;
+  e.trim = trim_;
   e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   history_.push_back(std::move(e));
   return history_.back();
@@ -139,22 +196,17 @@ const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg
 
 TransferResult NonlinearPlant::transfer_exact(const Eigen::VectorXd& theta_base_deg, double load_step_deg,
                                                           ExactTransferInfo* info, const response::SensitivityOptions& so) {
-  if (theta_base_deg.size() != 6) throw std::invalid_argument("transfer_exact: theta must have 6 entries (Eqn 6.92)");
   if (!(load_step_deg > 0.0)) throw std::invalid_argument("transfer_exact: load step must be > 0");
+  if (opt_.retrim) throw std::invalid_argument("transfer_exact: not with re-trim (the trim would move with each input)");
   using Clock = std::chrono::steady_clock;
   auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
-  const control::HhcInputLayout layout;
-  auto controls_at = [&](const Eigen::VectorXd& th) {
-    response::Controls ctl = trim_;
-    ctl.hhc = layout.unpack(th * kDeg);
-    return ctl;
-  };
+  const int n = opt_.inputs.size();
   ExactTransferInfo local;
   ExactTransferInfo& inf = info ? *info : local;
   auto t0 = Clock::now();
   // Internally in the printed convention (the sensitivity inputs are those of Eqn 6.88); the
   // columns are converted at the end: T_user = T_printed C with C = dtheta_printed/dtheta_user.
-  const Eigen::VectorXd base = to_printed(theta_base_deg, opt_.convention);
+  const Eigen::VectorXd base = physical_theta_deg(theta_base_deg);
   const response::Controls ctl = controls_at(base);
   response::ResponseResult r;
   TransferResult out;
@@ -166,8 +218,18 @@ TransferResult NonlinearPlant::transfer_exact(const Eigen::VectorXd& theta_base_
   inf.response_s = since(t0);
   inf.response_iterations = r.iterations;
   t0 = Clock::now();
-  const auto s = response::periodic_sensitivity(*modal_.model, ctl, r, response::hhc_input_derivatives(trim_.hhc_frequency, kDeg),
-                                                opt_.response, so);
+  // d theta_G / d theta_k per degree: the HHC inputs of 6.92 as before; any other set from its
+  // pitch, which is linear in theta (the unit vector's pitch is the derivative).
+  std::vector<response::PitchDerivative> derivs;
+  if (opt_.inputs.is_full_hhc()) {
+    derivs = response::hhc_input_derivatives(trim_.hhc_frequency, kDeg);
+  } else {
+    for (int k = 0; k < n; ++k) {
+      const Eigen::VectorXd unit = Eigen::VectorXd::Unit(n, k) * kDeg;
+      derivs.push_back([inputs = opt_.inputs, unit, w = trim_.hhc_frequency](double psi) { return inputs.pitch(unit, w, psi); });
+    }
+  }
+  const auto s = response::periodic_sensitivity(*modal_.model, ctl, r, derivs, opt_.response, so);
   inf.sensitivity_s = since(t0);
   inf.sensitivity_iterations = s.iterations;
   inf.sensitivity_history = s.history;
@@ -177,9 +239,9 @@ TransferResult NonlinearPlant::transfer_exact(const Eigen::VectorXd& theta_base_
     return out;
   }
   t0 = Clock::now();
-  out.T.resize(out.Z_base.size(), 6);
+  out.T.resize(out.Z_base.size(), n);
   const double h = load_step_deg;
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < n; ++k) {
     response::ResponseResult rp = r, rm = r;
     rp.y.c += h * s.dy[static_cast<std::size_t>(k)].c;
     rm.y.c -= h * s.dy[static_cast<std::size_t>(k)].c;
@@ -190,7 +252,7 @@ TransferResult NonlinearPlant::transfer_exact(const Eigen::VectorXd& theta_base_
     const Eigen::VectorXd Zm = measure_harmonics(hubloads::compute_hub_loads(case_, *modal_.model, controls_at(tm), rm), opt_.objective);
     out.T.col(k) = (Zp - Zm) / (2.0 * h);
   }
-  out.T = out.T * to_printed(Eigen::VectorXd::Ones(6), opt_.convention).asDiagonal();
+  out.T = out.T * physical_theta_deg(Eigen::VectorXd::Ones(n)).asDiagonal();
   inf.loads_s = since(t0);
   return out;
 }
@@ -330,6 +392,7 @@ ControlSetup make_control(const ClosedLoopOptions& o, const Eigen::VectorXd& Z0,
       s.controller = std::make_unique<control::MinVarianceController>(mo);
     }
   }
+  if (o.relaxation != 1.0) s.controller = std::make_unique<control::RelaxedController>(std::move(s.controller), o.relaxation);
   return s;
 }
 
@@ -378,7 +441,10 @@ double report_noise_scale(const Eigen::MatrixXd& T, response::AeroModel aero) {
 ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions& o, const Eigen::MatrixXd* T_initial) {
   ClosedLoopResult res;
   plant.clear_history();
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  const int n = plant.options().inputs.size();
+  if (o.max_amplitude_deg > 0.0 && !plant.options().inputs.is_full_hhc())
+    throw std::invalid_argument("run_closed_loop: the amplitude limit applies to the six HHC inputs of 6.92 only");
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
   PlantEvaluation baseline;
   const auto fail = [&res](const PlantFailure& f) {
     res.converged = false;
@@ -403,9 +469,12 @@ ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions&
     res.noise_scale = report_noise_scale(res.T_initial, plant.options().model.aero);
     oo.noise = o.noise.scaled(res.noise_scale);
   }
-  res.setup = make_control(oo, res.Z_baseline, res.T_initial);
+  res.T_hat = res.T_initial;
+  if (o.t_hat_rotation_deg != 0.0 || o.t_hat_gain != 1.0)
+    res.T_hat = control::rotate_transfer_inputs(res.T_initial, o.t_hat_rotation_deg * kDeg, o.t_hat_gain);
+  res.setup = make_control(oo, res.Z_baseline, res.T_hat);
   control::HhcLoop loop(*res.setup.identifier, *res.setup.controller,
-                        loop_options(o, static_cast<int>(res.T_initial.rows()), 6));
+                        loop_options(o, static_cast<int>(res.T_initial.rows()), n));
   RecordingPlant rp{&plant, &res.evaluations, &baseline};
   try {
     res.records = loop.run(std::ref(rp), zero, o.iterations);
@@ -421,7 +490,7 @@ ContinuedLoop continue_loop(NonlinearPlant& plant, ControlSetup& setup, const Ei
   std::vector<PlantEvaluation>* out = evaluations ? evaluations : &local;
   ClosedLoopOptions dummy;
   control::HhcLoop loop(*setup.identifier, *setup.controller,
-                        loop_options(dummy, measurement_size(plant.options().objective), 6));
+                        loop_options(dummy, measurement_size(plant.options().objective), plant.options().inputs.size()));
   RecordingPlant rp{&plant, out, nullptr};
   ContinuedLoop c;
   try {

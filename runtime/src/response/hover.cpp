@@ -37,7 +37,8 @@ void eval_hover(const BladeModel& model, const Controls& c, const Eigen::VectorX
 HoverResult solve_hover(const BladeModel& model, const Controls& c0, const HoverOptions& opt,
                         const std::vector<std::string>& labels, const std::vector<double>& weights) {
   if (c0.theta1s != 0.0 || c0.theta1c != 0.0 || c0.hhc.theta_0s != 0.0 || c0.hhc.theta_0c != 0.0 ||
-      c0.hhc.theta_cs != 0.0 || c0.hhc.theta_cc != 0.0 || c0.hhc.theta_ss != 0.0 || c0.hhc.theta_sc != 0.0)
+      c0.hhc.theta_cs != 0.0 || c0.hhc.theta_cc != 0.0 || c0.hhc.theta_ss != 0.0 || c0.hhc.theta_sc != 0.0 ||
+      std::any_of(c0.ibc.begin(), c0.ibc.end(), [](const control::IbcHarmonic& h) { return h.s != 0.0 || h.c != 0.0; }))
     throw std::invalid_argument("hover: cyclic and HHC pitch must be zero (constant-coefficient problem)");
   Controls c = c0;
   c.mu = 0.0;

@@ -57,6 +57,12 @@ void apply_formulation(const std::string& name, ModelOptions& mo) {
 
 control::PitchValue Controls::root_pitch(double psi) const {
   control::PitchValue p = control::evaluate(hhc, hhc_frequency, psi);
+  if (!ibc.empty()) {
+    const control::PitchValue b = control::evaluate(ibc, psi);
+    p.theta += b.theta;
+    p.dtheta += b.dtheta;
+    p.ddtheta += b.ddtheta;
+  }
   const double c = std::cos(psi), s = std::sin(psi);
   p.theta += theta0 + theta1c * c + theta1s * s;
   p.dtheta += -theta1c * s + theta1s * c;

@@ -78,7 +78,9 @@ struct Evaluator {
       }
       last_theta0 = x.theta0;
     }
-    const response::Controls ctl = trimmed_controls(x, mu, c.rotor.blades);
+    response::Controls ctl = trimmed_controls(x, mu, c.rotor.blades);
+    ctl.hhc = o.hhc;  // re-trim with pitch inputs held fixed (beyond the report; zero by default)
+    ctl.ibc = o.ibc;
     response::ResponseOptions ro = o.response;
     ro.harmonics = spec.harmonics;
     ro.tolerance = o.inner_tolerance;

@@ -82,6 +82,69 @@ class HhcInputLayout {
   std::vector<HhcComponent> components_;
 };
 
+// ---------------------------------------------------------------------------------------------
+// Individual blade control (beyond the report): rotating-frame root-pitch harmonics of each blade,
+//   theta_IBC(psi) = sum_k [s_k sin(n_k psi) + c_k cos(n_k psi)],
+// psi the blade's own azimuth (every blade gets the same function of its azimuth, as the HHC pitch
+// of 6.88 for identical blades). Added to the trim and HHC pitch (response::Controls::root_pitch).
+struct IbcHarmonic {
+  int order = 2;   // n_k per rev, >= 1
+  double s = 0.0;  // sine amplitude
+  double c = 0.0;  // cosine amplitude
+};
+using IbcInput = std::vector<IbcHarmonic>;
+PitchValue evaluate(const IbcInput& in, double psi);
+
+// One entry of a general control vector theta: an HHC component of 6.92 or one IBC sine / cosine.
+struct ControlInput {
+  enum class Kind { hhc, ibc_sin, ibc_cos };
+  Kind kind = Kind::hhc;
+  HhcComponent component = HhcComponent::k0s;  // kind hhc
+  int order = 0;                               // kind ibc_*
+  std::string name() const;                    // "theta_0s" ... | "ibc_2s" | "ibc_2c"
+};
+
+// A control vector theta made of any subset of the HHC components (6.92) followed by, or instead
+// of, any IBC harmonics (sine then cosine of each order, in the given order).
+class ControlInputSet {
+ public:
+  ControlInputSet() : ControlInputSet(hhc()) {}
+  static ControlInputSet hhc();  // the six of 6.92, in order (the report's control vector)
+  // HHC components (any subset, may be empty) and IBC orders (each >= 1, no duplicates).
+  ControlInputSet(std::vector<HhcComponent> hhc_components, std::vector<int> ibc_orders);
+  // "hhc" | "ibc:LIST" | "hhc+ibc:LIST", LIST = "2-6" or "2,3,5" (or a mix "2,4-6"). Throws
+  // std::invalid_argument with a message naming the expectation.
+  static ControlInputSet parse(const std::string& spec);
+
+  int size() const { return static_cast<int>(inputs_.size()); }
+  const std::vector<ControlInput>& inputs() const { return inputs_; }
+  std::vector<std::string> names() const;
+  const std::vector<int>& ibc_orders() const { return orders_; }
+  const HhcInputLayout& hhc_layout() const { return layout_; }
+  bool is_hhc_only() const { return orders_.empty(); }
+  bool is_full_hhc() const { return orders_.empty() && layout_.size() == 6; }
+  std::string spec() const;  // canonical form for parse
+
+  // The pitch of theta (any units: the harmonics get theta's units) into the HHC and IBC parts.
+  void apply(const Eigen::VectorXd& theta, SineCosineInput& hhc, IbcInput& ibc) const;
+  // Pitch (and psi-derivatives) of theta at psi with the HHC frequency omega_hh: the sum of 6.88
+  // and the IBC harmonics. Linear in theta: unit_pitch(e_k) is the derivative by theta_k.
+  PitchValue pitch(const Eigen::VectorXd& theta, double omega_hh, double psi) const;
+  // +1, or -1 for the HHC cosine components (0c, cc, sc): the flip of the "report" convention.
+  Eigen::VectorXd report_convention_signs() const;
+
+ private:
+  std::vector<ControlInput> inputs_;
+  std::vector<int> orders_;
+  HhcInputLayout layout_;
+};
+
+// The IBC inputs equivalent to the full HHC vector of 6.92 at omega_hh = N_b (product to sum):
+// theta_ibc = M theta_hhc with theta_ibc in the order of ControlInputSet({}, {N_b-1, N_b, N_b+1}):
+//   s_{N-1} = (cs - sc)/2, c_{N-1} = (cc + ss)/2, s_N = 0s, c_N = 0c, s_{N+1} = (cs + sc)/2,
+//   c_{N+1} = (cc - ss)/2.
+Eigen::MatrixXd hhc_to_ibc_matrix();
+
 // Limit on HHC amplitude: every channel amplitude sqrt(s^2 + c^2) <= max_amplitude.
 struct AmplitudeLimit {
   enum class Mode {

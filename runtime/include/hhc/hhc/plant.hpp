@@ -14,10 +14,16 @@
 //    shears normalized by I_b (5.59), i.e. hubloads::Harmonics::nb_sin, nb_cos.
 //  - Z (Objective::shears_moments, Eqn 10.2): the six above followed by pitching, rolling, yawing
 //    moment [m_pt_s4, m_pt_c4, m_rl_s4, m_rl_c4, m_yw_s4, m_yw_c4] (5.60).
+//  - Z (Objective::root_shears, beyond the report): the rotating blade-root shears (axial,
+//    chordwise, vertical: HubLoads::root 0..2) at N_b-1, N_b, N_b+1 per rev, sine and cosine
+//    [r_ax_s3, r_ax_c3, r_ax_s4, ..., r_vt_c5] (18; the harmonics that make the N_b/rev hub shears).
+//  - theta may be any control-input set (PlantOptions::inputs, control::ControlInputSet): HHC
+//    components of 6.92 and/or individual-blade-control harmonics (degrees); the default is 6.92.
 #pragma once
 
 #include <Eigen/Dense>
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -33,10 +39,12 @@
 
 namespace hhc::hhcloop {
 
-enum class Objective { shears, shears_moments };
-int measurement_size(Objective o);  // 6 or 12
-// Names of the entries of Z ("s_vt_s4", ...).
-std::vector<std::string> measurement_names(Objective o);
+enum class Objective { shears, shears_moments, root_shears };
+int measurement_size(Objective o);  // 6, 12 or 18
+// Names of the entries of Z ("s_vt_s4", ...; root shears "r_ax_s3" ... for n_blades = 4).
+std::vector<std::string> measurement_names(Objective o, int n_blades = 4);
+// "shears" | "shears-moments" | "root-shears"; throws InputError otherwise.
+Objective parse_objective(const std::string& s);
 
 // A periodic response (or sensitivity) of the plant that did not converge. Non-convergence is a
 // result, never an exception (docs/architecture.md, "Failure model"): every function below that runs
@@ -75,17 +83,26 @@ struct PlantOptions {
   response::ResponseOptions response;  // harmonics, tolerance, Floquet ...
   Objective objective = Objective::shears;
   bool warm_start = true;              // start each response from the previous converged one
+  // The control vector theta (degrees): the six HHC inputs of 6.92 by default, or any set of HHC
+  // components and IBC harmonics. The convention above flips only the HHC cosine components.
+  control::ControlInputSet inputs = control::ControlInputSet::hhc();
+  // Re-trim inside the loop (beyond the report): when set, every evaluation first calls
+  // retrim(controls with the commanded pitch inputs, trimmed) and uses the new trim (modes at the
+  // new collective, cold start when it moved); false: the evaluation has converged = false ("re-trim
+  // with the commanded pitch inputs did not converge").
+  std::function<bool(const response::Controls& with_inputs, response::Controls& trimmed)> retrim;
 };
 
 // Everything measured for one command theta.
 struct PlantEvaluation {
-  Eigen::VectorXd theta_deg;  // 6, Eqn 6.92 order, degrees, in PlantOptions::convention
+  Eigen::VectorXd theta_deg;  // PlantOptions::inputs (default 6, Eqn 6.92 order), degrees, in PlantOptions::convention
   Eigen::VectorXd Z;          // measurement_size(objective)
   hubloads::HubLoads loads;   // hub loads (harmonics, peak-to-peak), root loads, CT, CP, CH
   std::vector<response::FloquetExponent> floquet;
   int response_iterations = 0;
   double time_s = 0.0;        // wall time of the response + hub loads
   double mu = 0.0;
+  response::Controls trim;    // the trim used (re-trimmed when PlantOptions::retrim is set)
   bool converged = true;      // false: no loads, see diagnostics
   PlantFailure diagnostics;
 };
@@ -129,7 +146,8 @@ class NonlinearPlant {
   // load integration only, not of the nonlinear solve; the hub stations' H is recomputed from the
   // perturbed y and theta as compute_hub_loads always does). Runs one converged response at
   // theta_base (counted in responses(), not added to history()); converged = false if the response
-  // or the sensitivity does not converge.
+  // or the sensitivity does not converge. Any input set (PlantOptions::inputs). Not with re-trim
+  // (the trim is held at the current one).
   TransferResult transfer_exact(const Eigen::VectorXd& theta_base_deg, double load_step_deg = 1e-3,
                                              ExactTransferInfo* info = nullptr,
                                              const response::SensitivityOptions& so = {});
@@ -146,6 +164,8 @@ class NonlinearPlant {
 
  private:
   void build_models();
+  Eigen::VectorXd physical_theta_deg(const Eigen::VectorXd& theta_deg) const;  // printed convention
+  response::Controls controls_at(const Eigen::VectorXd& physical_theta_deg) const;
   // A warm-started response; false (and `failure`) when it does not converge.
   bool solve(const response::Controls& controls, const Eigen::VectorXd& theta_deg, response::ResponseResult& r,
              PlantFailure& failure);
@@ -224,6 +244,14 @@ struct ClosedLoopOptions {
   // Carry `noise` (the report's numbers) into the units of this plant: every variance times
   // report_noise_scale(T_initial, aero) (docs/validation-hhc.md section 3).
   bool noise_in_report_units = false;
+  // Relaxed HHC (beyond the report, control/relaxation.hpp): theta(i+1) = theta(i) + relaxation
+  // (theta_opt(i) - theta(i)), in (0, 1]; 1 is the report's controllers.
+  double relaxation = 1.0;
+  // A deliberately wrong T_hat for the controllers (robustness studies, beyond the report):
+  // T_hat = t_hat_gain T_initial R(t_hat_rotation_deg) (control::rotate_transfer_inputs: every input
+  // channel's phase misjudged by the rotation, its gain by the factor).
+  double t_hat_rotation_deg = 0.0;
+  double t_hat_gain = 1.0;
 };
 
 // k^2 with k = ||T_shears||_F / ||T_report||_F, T_shears the six shear rows of T (per degree, our
@@ -243,6 +271,7 @@ struct ClosedLoopResult {
   bool converged = true;  // false: a response did not converge (diagnostics); the rest is partial
   PlantFailure diagnostics;
   Eigen::MatrixXd T_initial;                      // m x 6, per degree
+  Eigen::MatrixXd T_hat;                          // the controllers' initial T (T_initial unless perturbed)
   Eigen::VectorXd Z_baseline;
   std::vector<control::IterationRecord> records;  // records[0] = baseline (theta = 0)
   std::vector<PlantEvaluation> evaluations;       // one per record (same order)

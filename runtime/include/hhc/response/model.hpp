@@ -66,6 +66,7 @@ struct Controls {
   double theta0 = 0.0, theta1s = 0.0, theta1c = 0.0;
   control::SineCosineInput hhc;  // Eqn 6.88
   double hhc_frequency = 4.0;    // per rev
+  control::IbcInput ibc;         // individual blade control harmonics (beyond the report), radians
   // Total geometric pitch at the root (without twist) and its psi derivatives.
   control::PitchValue root_pitch(double psi) const;
 };

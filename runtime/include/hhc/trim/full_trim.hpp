@@ -62,6 +62,10 @@ struct FullTrimOptions {
   // are those of the trim to ~1e-9.
   double inner_tolerance = 1e-9;
   bool verbose = false;
+  // Pitch inputs held fixed while the rotor is trimmed (re-trim with HHC / IBC, beyond the report;
+  // radians, the HHC at N_b/rev). Zero: the report's trim.
+  control::SineCosineInput hhc;
+  control::IbcInput ibc;
 };
 
 struct FullTrimResult {
