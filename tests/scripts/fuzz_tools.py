@@ -319,6 +319,8 @@ class Generator:
 
 def run_line(bins, ln, timeout, work):
     cmd = [bins[ln.tool]] + ln.args
+    if ln.after:  # a full derivation: about 5 s of CPU, minutes on a loaded machine
+        timeout = max(timeout, 900.0)
     problems = []
     try:
         p = subprocess.run(cmd, capture_output=True, timeout=timeout, stdin=subprocess.DEVNULL)
@@ -349,9 +351,13 @@ def run_line(bins, ln, timeout, work):
         for o in ln.outputs:
             if not os.path.isdir(o) or len(os.listdir(o)) < 10:
                 problems.append("derivation exit 0 but %s not written" % o)
-        q = subprocess.run([bins[ln.tool]] + ln.after, capture_output=True, timeout=timeout, stdin=subprocess.DEVNULL)
-        if q.returncode != 0:
-            problems.append("--check of the fresh output exit %d" % q.returncode)
+        try:
+            q = subprocess.run([bins[ln.tool]] + ln.after, capture_output=True, timeout=timeout,
+                               stdin=subprocess.DEVNULL)
+            if q.returncode != 0:
+                problems.append("--check of the fresh output exit %d" % q.returncode)
+        except subprocess.TimeoutExpired:
+            problems.append("--check of the fresh output: timeout after %.0f s" % timeout)
     return rc, problems, err
 
 
