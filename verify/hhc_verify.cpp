@@ -195,6 +195,7 @@ int run(int argc, char** argv) {
   hhc::cli_rules::tidy(app);  // flags take no value; range messages in %g form (hhc_common/cli.hpp)
   if (const auto unknown = hhc::cli_rules::unknown_subcommand(app, argc, argv)) return bad_input(*unknown);
   if (const auto flag = hhc::cli_rules::flag_given_value(app, argc, argv)) return bad_input(*flag);
+  if (const auto word = hhc::cli_rules::unknown_option(app, argc, argv)) return bad_input(*word);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

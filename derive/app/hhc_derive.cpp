@@ -156,6 +156,7 @@ int run(int argc, char** argv) {
                "kept and dropped by the ordering scheme (docs/ordering.md), to stderr");
   hhc::cli_rules::tidy(app);  // flags take no value: --check=2 is refused (hhc_common/cli.hpp)
   if (const auto flag = hhc::cli_rules::flag_given_value(app, argc, argv)) return bad_input(*flag);
+  if (const auto word = hhc::cli_rules::unknown_option(app, argc, argv)) return bad_input(*word);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -138,7 +138,8 @@ int run(int argc, char** argv) {
   }
   hhc::cli_rules::tidy(app);  // flags take no value; range messages in %g form (hhc_common/cli.hpp)
   for (const auto& problem : {hhc::cli_rules::unknown_subcommand(app, argc, argv),
-                              hhc::cli_rules::flag_given_value(app, argc, argv)})
+                              hhc::cli_rules::flag_given_value(app, argc, argv),
+                              hhc::cli_rules::unknown_option(app, argc, argv)})
     if (problem) {
       std::cerr << "hhcsim: error: " << *problem << "\n";
       return 2;

@@ -16,13 +16,15 @@ nothing written at the --csv/--out path (and no temporary file left). Exits 1 on
 """
 import argparse
 import json
-import math
 import os
 import random
 import shutil
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fuzz_common import exit_problems, finite_json  # noqa: E402
 
 SLOW = ["hover", "trim", "response", "hhc", "hhc-open", "run"]
 
@@ -33,7 +35,7 @@ COMMON_SIM = {
     "--apparent-mass": ("enum", ["on", "off"]),
     "--loads": ("enum", ["implicit", "ordered", "ordered-report"]),
     "--jacobian": ("enum", ["analytic", "fd"]),
-    "--linearize": ("enum", ["frozen-H"]),
+    "--linearize": ("enum", ["frozen-H", "full"]),
     "--reverse-flow": ("enum", ["4.31", "4.29"]),
     "--axial-displacement": ("enum", ["on", "off"]),
     "--trim": ("enum", ["flap", "full"]),
@@ -46,6 +48,7 @@ FORWARD = {
     "--harmonics": ("int", 1, 30), "--max-iterations": ("int", 1, 1000), "--tabulate": ("int", 0, 4001),
     "--timing": ("flag",), "--csv": ("path",), "--hub-quadrature": ("enum", ["eom", "report16"]),
     "--hub-history": ("path",), "--hub-harmonics": ("int", 1, 60),
+    "--solver": ("enum", ["quasilinearization", "harmonic-balance"]),
 }
 HHC_COMMON = {
     "--mu": ("float", 0.0, 1.0), "--aero": ("enum", ["quasisteady", "unsteady"]),
@@ -309,7 +312,7 @@ class Generator:
                                 (["modes", "--help"], 0, None, "modes --help"),
                                 (["bogus", self.cases[0]], 2, "bogus", "unknown subcommand"),
                                 (["modes"], 2, "case", "modes without case"),
-                                (["--version"], 2, "subcommand", "--version")])
+                                (["--version"], 2, "--version", "--version")])
             return Line(special[0][0] if special[0] else "", special[0], special[1], special[2], [], special[3])
         sub = r.choice(["modes", "modes"] + SLOW)
         args, outputs = self.base(sub)
@@ -355,16 +358,6 @@ def make_bad_cases(work, cases_dir):
     return bad
 
 
-def finite_json(x):
-    if isinstance(x, dict):
-        return all(finite_json(v) for v in x.values())
-    if isinstance(x, list):
-        return all(finite_json(v) for v in x)
-    if isinstance(x, float):
-        return math.isfinite(x)
-    return x is not None
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("hhcsim")
@@ -398,19 +391,9 @@ def main():
             rc, out, err = None, "", ""
             problems.append("timeout after %.0f s" % a.timeout)
         if rc is not None:
-            if rc < 0:
-                problems.append("killed by signal %d" % -rc)
-            elif ln.expect is None:
-                if rc not in (0, 2):
-                    problems.append("exit %d, expected 0 or 2" % rc)
-            elif rc != ln.expect:
-                problems.append("exit %d, expected %d" % (rc, ln.expect))
+            problems += exit_problems(rc, ln.expect, err, ln.mention)
             if rc == 2:
                 counts["exit2"] += 1
-                if not err.strip():
-                    problems.append("exit 2 without a message on stderr")
-                elif ln.mention and ln.mention.lower() not in err.lower():
-                    problems.append("stderr does not name %r" % ln.mention)
             if rc == 0:
                 counts["exit0"] += 1
                 if "--json" in ln.args and ln.sub == "modes":

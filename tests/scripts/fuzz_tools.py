@@ -27,7 +27,6 @@ Prints the counts by tool (inputs, accepted = exit 0, rejected = exit 2, failure
 import argparse
 import concurrent.futures
 import json
-import math
 import os
 import random
 import shutil
@@ -35,6 +34,9 @@ import stat
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fuzz_common import exit_problems, finite_json  # noqa: E402
 
 FAST_VERIFY = ["list", "eval", "jacobians", "velocities"]
 SLOW_VERIFY = ["consistency", "ordering", "report-equations", "fingerprints"]
@@ -55,16 +57,6 @@ class Line:
     def __init__(self, tool, args, expect, mention, what, outputs=(), json_out=False, after=None):
         self.tool, self.args, self.expect, self.mention, self.what = tool, args, expect, mention, what
         self.outputs, self.json_out, self.after = list(outputs), json_out, after
-
-
-def finite_json(x):
-    if isinstance(x, dict):
-        return all(finite_json(v) for v in x.values())
-    if isinstance(x, list):
-        return all(finite_json(v) for v in x)
-    if isinstance(x, float):
-        return math.isfinite(x)
-    return True
 
 
 class Generator:
@@ -327,15 +319,8 @@ def run_line(bins, ln, timeout, work):
         rc, out, err = p.returncode, p.stdout.decode(errors="replace"), p.stderr.decode(errors="replace")
     except subprocess.TimeoutExpired:
         return None, ["timeout after %.0f s" % timeout], ""
-    if rc < 0:
-        problems.append("killed by signal %d" % -rc)
-    elif rc != ln.expect:
-        problems.append("exit %d, expected %d" % (rc, ln.expect))
+    problems += exit_problems(rc, ln.expect, err, ln.mention)
     if rc == 2:
-        if not err.strip():
-            problems.append("exit 2 without a message on stderr")
-        elif ln.mention and ln.mention.lower() not in err.lower():
-            problems.append("stderr does not name %r" % ln.mention)
         if out.strip():
             problems.append("exit 2 with output on stdout")
         for o in ln.outputs:
@@ -343,7 +328,7 @@ def run_line(bins, ln, timeout, work):
                 problems.append("failed but created %s" % o)
     if rc == 0 and ln.json_out:
         try:
-            if not finite_json(json.loads(out)):
+            if not finite_json(json.loads(out), null_ok=True):
                 problems.append("JSON with a non-finite number")
         except ValueError as e:
             problems.append("stdout is not JSON: %s" % e)

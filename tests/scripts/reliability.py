@@ -371,6 +371,34 @@ def test_option_conflicts():
     check(run([HHCSIM, "modes", CASE, "--json=true"]).returncode == 0, "--flag=true is accepted")
 
 
+
+# A word that looks like an option but is none of the subcommand's is named, before CLI11 can take it
+# for a positional and complain about another word ("--input is required", "not expected: CASE").
+# Values that look like options are still values: a negative number, and the value of an option.
+def test_unknown_options():
+    work = fresh("unknown")
+    out = os.path.join(work, "o")
+    lines = [
+        ([VERIFY, "eval", "---json", "kinematics"], "unknown option '---json' for 'eval'"),
+        ([VERIFY, "eval", "--bogus", "kinematics"], "unknown option '--bogus' for 'eval'"),
+        ([HHCSIM, "modes", "---json", CASE], "unknown option '---json' for 'modes'"),
+        ([HHCSIM, "response", "--mu", "0.1", "--Json", CASE], "unknown option '--Json' for 'response'"),
+        ([HHCSIM, "run", CASE, "--out", out, "-q"], "unknown option '-q' for 'run'"),
+        ([DERIVE, "---out", out], "unknown option '---out'"),
+        ([HHCSIM, "--version"], "unknown option '--version'"),
+    ]
+    for argv, expected in lines:
+        r = run(argv, cwd=work)
+        err = r.stderr.decode()
+        check(r.returncode == 2 and expected in err, "%s: exit 2 with %r, got %d %r" % (" ".join(argv[1:]), expected, r.returncode, err))
+        check(r.stdout == b"" and not os.path.exists(out), "%s: nothing written" % " ".join(argv[1:]))
+    # Not options: a negative number as a value, an option's value that starts with '-', after "--".
+    r = run([HHCSIM, "response", CASE, "--mu", "0.1", "--theta0-deg", "-1", "--theta1s-deg", "-2", "--max-iterations", "1"])
+    check(b"unknown option" not in r.stderr and r.returncode in (0, 3), "negative values: %d %r" % (r.returncode, r.stderr[-300:]))
+    r = run([HHCSIM, "modes", CASE, "--csv", "-modes.csv"], cwd=work)
+    check(r.returncode == 0 and os.path.exists(os.path.join(work, "-modes.csv")), "a value starting with '-': %d %r" % (r.returncode, r.stderr))
+
+
 # Range messages give the bounds and the value in %g form: never the 310 digits of DBL_MAX.
 def test_range_messages():
     import re

@@ -9,11 +9,15 @@
 //       310-digit number).
 //   flag_given_value(app, argc, argv): the message for `--flag=VALUE`, naming the flag.
 //   unknown_subcommand(app, argc, argv): the message for a first word that is not a subcommand.
+//   unknown_option(app, argc, argv): the message for a word that looks like an option but is none of
+//     the (sub)command's, e.g. `---json` or `--bogus` before a positional argument (CLI11 would take
+//     it as the positional and then complain about a different word: "--input is required").
 #pragma once
 
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <string>
 #include <vector>
@@ -96,6 +100,61 @@ inline std::optional<std::string> unknown_subcommand(CLI::App& app, int argc, ch
     names += (names.empty() ? "" : ", ") + sub->get_name();
   }
   return "(command line): unknown subcommand '" + std::string(argv[1]) + "': expected one of " + names;
+}
+
+namespace detail {
+// A word CLI11 reads as a value, not as an option: "-", a number ("-0.5", "-1e3").
+inline bool is_value_word(const std::string& a) {
+  if (a.size() < 2 || a[0] != '-') return true;
+  char* end = nullptr;
+  std::strtod(a.c_str(), &end);
+  return end != nullptr && *end == '\0';
+}
+
+inline const CLI::Option* find_option(const CLI::App& app, const std::string& word) {
+  for (const CLI::Option* opt : app.get_options()) {
+    if (word.rfind("--", 0) == 0) {
+      if (opt->check_lname(word.substr(2))) return opt;
+    } else if (opt->check_sname(word.substr(1, 1))) {
+      return opt;
+    }
+  }
+  return nullptr;
+}
+}  // namespace detail
+
+// A word that starts like an option but names none of the current (sub)command's options.
+// Walks the words as CLI11 does: an option that takes values skips them (a value may be a negative
+// number or, for a single-valued option, any word); a bare word that names a subcommand enters it.
+inline std::optional<std::string> unknown_option(CLI::App& app, int argc, char** argv) {
+  CLI::App* current = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") break;
+    if (detail::is_value_word(a)) {
+      for (CLI::App* sub : current->get_subcommands([](CLI::App*) { return true; }))
+        if (sub->check_name(a)) {
+          current = sub;
+          break;
+        }
+      continue;
+    }
+    const std::string word = a.substr(0, a.find('='));
+    const CLI::Option* opt = detail::find_option(*current, word);
+    if (opt == nullptr && current != &app) opt = detail::find_option(app, word);  // options of the root
+    const bool short_cluster = word.rfind("--", 0) != 0 && word.size() > 2;
+    if (opt == nullptr || word.rfind("---", 0) == 0)
+      return "(command line): unknown option '" + word + "'" +
+             (current == &app ? std::string() : " for '" + current->get_name() + "'") +
+             ": see --help for the options";
+    if (opt->get_expected_max() == 0 || a.find('=') != std::string::npos || short_cluster) continue;
+    if (opt->get_expected_max() == 1) {
+      ++i;  // its value, whatever it looks like
+      continue;
+    }
+    while (i + 1 < argc && detail::is_value_word(argv[i + 1])) ++i;
+  }
+  return std::nullopt;
 }
 
 }  // namespace hhc::cli_rules
