@@ -36,6 +36,20 @@ namespace {
 
 using hhc::kDeg;
 
+// The forward-flight point of the solver tests: a typical trimmed set of controls at mu 0.3, the
+// cyclic pitch scaled with mu elsewhere.
+Controls forward_controls(double mu = 0.3) {
+  Controls c;
+  c.mu = mu, c.theta0 = 8 * kDeg, c.theta1s = -5 * kDeg * mu / 0.3, c.theta1c = 1.5 * kDeg * mu / 0.3, c.lambda = 0.02;
+  return c;
+}
+
+ResponseOptions harmonic_balance_options() {
+  ResponseOptions o;
+  o.solver = PeriodicSolver::harmonic_balance;
+  return o;
+}
+
 struct Compared {
   double dy_rel = 0.0;       // max |dY| / max |Y|
   double hub_rel = 0.0;      // largest N_b/rev hub-load difference, relative (see below)
@@ -78,16 +92,14 @@ Compared compare(const std::string& case_name, double mu, AeroModel aero, int nh
   mo.aero = aero;
   const auto mm = s.rotor->model(8 * kDeg, mo);
   const BladeModel& model = *mm.model;
-  Controls c;
-  c.mu = mu, c.theta0 = 8 * kDeg, c.theta1s = -5 * kDeg * mu / 0.3, c.theta1c = 1.5 * kDeg * mu / 0.3, c.lambda = 0.02;
+  Controls c = forward_controls(mu);
   c.hhc_frequency = s.c.rotor.blades;
   const auto w = mode_weights(s.modes);
   ResponseOptions ql;
   ql.harmonics = nh;
   ql.tolerance = 1e-10;
-  ResponseOptions hb;
+  ResponseOptions hb = harmonic_balance_options();
   hb.harmonics = ql.harmonics;
-  hb.solver = PeriodicSolver::harmonic_balance;
   const auto rq = solve_periodic(model, c, ql, s.labels, nullptr, w);
   const auto rh = solve_periodic(model, c, hb, s.labels, nullptr, w);
   EXPECT_TRUE(rq.converged) << case_name << " mu " << mu << ": " << rq.failure;
@@ -148,10 +160,8 @@ TEST(HarmonicBalance, TypicalSectionOh6aFailsCleanly) {
   ModelOptions mo;
   mo.aero = AeroModel::typical_section;
   const auto mm = s.rotor->model(8 * kDeg, mo);
-  Controls c;
-  c.mu = 0.3, c.theta0 = 8 * kDeg, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
-  ResponseOptions hb;
-  hb.solver = PeriodicSolver::harmonic_balance;
+  const Controls c = forward_controls();
+  ResponseOptions hb = harmonic_balance_options();
   const auto r = solve_periodic(*mm.model, c, hb, mm.labels, nullptr, mm.weights);
   EXPECT_FALSE(r.converged);
   EXPECT_FALSE(r.failure.empty());
@@ -165,10 +175,8 @@ TEST(HarmonicBalance, ConvergesQuadratically) {
   auto s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml", 8 * kDeg);
   const auto mm = s.rotor->model(8 * kDeg, ModelOptions{});
   const BladeModel& model = *mm.model;
-  Controls c;
-  c.mu = 0.3, c.theta0 = 8 * kDeg, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
-  ResponseOptions hb;
-  hb.solver = PeriodicSolver::harmonic_balance;
+  const Controls c = forward_controls();
+  ResponseOptions hb = harmonic_balance_options();
   hb.tolerance = 1e-13;
   hb.floquet = false;
   const auto r = solve_periodic(model, c, hb, s.labels);
@@ -239,11 +247,9 @@ TEST(FloquetIntegrator, MagnusMatchesTightCvode) {
   for (const char* name : {"soft_inplane", "hingeless_offset5", "oh6a"}) {
     auto s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/" + name + ".toml", 8 * kDeg);
     const auto mm = s.rotor->model(8 * kDeg, ModelOptions{});
-  const BladeModel& model = *mm.model;
-    Controls c;
-    c.mu = 0.3, c.theta0 = 8 * kDeg, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
-    ResponseOptions hb;
-    hb.solver = PeriodicSolver::harmonic_balance;
+    const BladeModel& model = *mm.model;
+    const Controls c = forward_controls();
+    ResponseOptions hb = harmonic_balance_options();
     hb.floquet = false;
     const auto r = solve_periodic(model, c, hb, s.labels);
     ASSERT_TRUE(r.converged) << name << ": " << r.failure;

@@ -12,6 +12,7 @@
 #include "hhc/cli.hpp"
 #include "hhc/constants.hpp"
 #include "hhc/structure/modes.hpp"
+#include "hhc/studies/io.hpp"
 
 namespace hhc::cli {
 
@@ -25,11 +26,6 @@ struct ModesOptions {
   double collective_deg = 1e300;
   int stations = 101;
 };
-
-nlohmann::json distribution_json(const Distribution& d) {
-  if (d.is_uniform()) return d.value[0];
-  return nlohmann::json{{"x", d.x}, {"value", d.value}};
-}
 
 int run_modes(const ModesOptions& o) {
   Case c = load_case(o.case_file);
@@ -52,51 +48,14 @@ int run_modes(const ModesOptions& o) {
   const structure::UncoupledFundamentals unc = structure::uncoupled_fundamentals(blade, E);
 
   if (!o.csv.empty()) {
-    std::ostringstream csv;
-    csv << "mode,frequency_per_rev,dominant,x,v,v_x,v_xx,w,w_x,w_xx,phi,phi_x\n";
-    for (int i = 0; i < modes.size(); ++i) {
-      for (int k = 0; k < o.stations; ++k) {
-        const double x = static_cast<double>(k) / (o.stations - 1);
-        const auto s = modes.eval(i, x);
-        csv << fmt::format("{},{:.6f},{},{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", i + 1,
-                           modes.mode(i).frequency_per_rev, structure::to_string(modes.mode(i).dominant), x, s.v,
-                           s.v_x, s.v_xx, s.w, s.w_x, s.w_xx, s.phi, s.phi_x);
-      }
-    }
-    write_file_atomically(o.csv, csv.str());
+    write_file_atomically(o.csv, studies::io::modes_csv(modes, o.stations));
     std::cerr << "hhcsim modes: wrote " << o.csv << "\n";
   }
 
   if (o.json) {
-    nlohmann::json j;
-    j["case"] = o.case_file;
-    j["title"] = c.title;
-    j["elements"] = E;
-    j["collective_deg"] = c.collective * 180.0 / kPi;
-    j["modes"] = nlohmann::json::array();
-    for (const auto& m : modes.modes()) {
-      j["modes"].push_back({{"index", m.index},
-                            {"frequency_per_rev", m.frequency_per_rev},
-                            {"dominant", structure::to_string(m.dominant)},
-                            {"energy_fraction", {{"lag", m.energy_fraction[0]}, {"flap", m.energy_fraction[1]}, {"torsion", m.energy_fraction[2]}}},
-                            {"normalized_by", m.normalized_by},
-                            {"generalized_mass", m.generalized_mass}});
-    }
-    j["uncoupled_fundamental_per_rev"] = {{"lag", unc.lag}, {"flap", unc.flap}, {"torsion", unc.torsion}};
-    const BladeProperties& p = blade.properties;
-    nlohmann::json blade_json = {{"root_type", blade.root.type == RootType::hingeless ? "hingeless" : "articulated"},
-                                 {"root_offset", blade.root_offset},
-                                 {"mass", distribution_json(p.mass)},
-                                 {"lag_stiffness", distribution_json(p.lag_stiffness)},
-                                 {"flap_stiffness", distribution_json(p.flap_stiffness)},
-                                 {"torsion_stiffness", distribution_json(p.torsion_stiffness)},
-                                 {"km2", distribution_json(p.km2)},
-                                 {"km3", distribution_json(p.km3)},
-                                 {"lag_hinge", {{"spring", blade.root.lag_hinge.spring}, {"damper", blade.root.lag_hinge.damper}}},
-                                 {"flap_hinge", {{"spring", blade.root.flap_hinge.spring}, {"damper", blade.root.flap_hinge.damper}}},
-                                 {"twist_deg", blade.twist * 180.0 / kPi}};
-    if (blade.root.pitch_spring) blade_json["pitch_spring"] = *blade.root.pitch_spring;
-    j["blade_nondimensional"] = blade_json;
+    // The document of the run's modes.json, keys sorted (as this command always printed them), and
+    // the dimensional root springs when the case is dimensional.
+    nlohmann::json j = nlohmann::json::parse(studies::io::modes_json(o.case_file, rotor, modes).dump());
     if (c.scales.dimensional) {
       // Root springs and dampers back in in-lbf(-s)/rad (tuned values included).
       const ReferenceScales& sc = c.scales;
@@ -113,8 +72,6 @@ int run_modes(const ModesOptions& o) {
       if (blade.root.pitch_spring) dj["pitch_spring_in_lbf_per_rad"] = *blade.root.pitch_spring * spring;
       j["blade_dimensional"] = dj;
     }
-    j["notes"] = c.notes;
-    for (const auto& n : notes) j["notes"].push_back(n);
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fmt::format("{}: {} elements, collective {:.3f} deg\n", o.case_file, E, c.collective * 180.0 / kPi);

@@ -137,10 +137,7 @@ ResponseSolution RotorAnalysis::response(const response::Controls& controls, con
     s.linearization = linearization;
     auto& r = s.result;
     if (r.converged) {
-      // The tolerance the next iteration would use (0.01 x the last norm, section 3.4.2), as the
-      // frozen-H Floquet pass of solve_periodic does.
-      const double rtol = r.history.empty() ? ro.rtol_min
-                                            : std::clamp(0.01 * r.history.back().norm, ro.rtol_min, r.history.back().rtol);
+      const double rtol = response::next_rtol(r, ro);  // as the frozen-H Floquet pass of solve_periodic
       if (!response::augmented_floquet(*s.modal.model, controls, r.y, r.H, ro, rtol, s.modal.labels, s.augmented)) {
         r.converged = false;
         r.failure = s.augmented.failure;

@@ -219,6 +219,13 @@ void downwash(const BladeModel& model, const Controls& c, const FourierSeries& y
 
 }  // namespace
 
+double next_rtol(const ResponseResult& result, const ResponseOptions& options) {
+  // No iteration yet, or harmonic balance (no integration, rtol 0): the tightest.
+  if (result.history.empty() || !(result.history.back().rtol > 0.0)) return options.rtol_min;
+  const IterationRecord& last = result.history.back();
+  return std::clamp(0.01 * last.norm, options.rtol_min, last.rtol);
+}
+
 ResponseResult solve_periodic(const BladeModel& model, const Controls& controls, const ResponseOptions& opt,
                               const std::vector<std::string>& labels, const FourierSeries* initial,
                               const std::vector<double>& weights) {
@@ -328,8 +335,7 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
       break;
     }
     const bool conv = opt.convergence == Convergence::norm ? rec.norm < opt.tolerance : rec.sum_change_percent < opt.delta;
-    // Tighten the integration error bounds as the iterations proceed (section 3.4.2).
-    rtol = std::clamp(0.01 * rec.norm, opt.rtol_min, rtol);
+    rtol = next_rtol(res, opt);  // tightened as the iterations proceed (section 3.4.2)
     if (conv) {
       res.converged = true;
       break;

@@ -47,10 +47,9 @@ std::string cell(bool converged, const std::string& s) { return converged ? s : 
 // ------------------------------------------------------------------------------------------------
 // 1. Modes.
 
-std::string modes_csv(const structure::ModeSet& modes) {
+std::string modes_csv(const structure::ModeSet& modes, int stations) {
   std::ostringstream csv;
   csv << "mode,frequency_per_rev,dominant,x,v,v_x,v_xx,w,w_x,w_xx,phi,phi_x\n";
-  const int stations = 101;
   for (int i = 0; i < modes.size(); ++i) {
     for (int k = 0; k < stations; ++k) {
       const double x = static_cast<double>(k) / (stations - 1);

@@ -82,6 +82,11 @@ struct ResponseResult {
   std::string failure;             // why it did not converge
 };
 
+// The CVODE relative tolerance the next quasilinearization iteration uses: 0.01 x the last iterate's
+// change norm, never looser than now nor tighter than options.rtol_min (section 3.4.2); rtol_min
+// before the first iteration and after harmonic balance (which records no integration tolerance). The Floquet pass about a converged iterate uses it too.
+double next_rtol(const ResponseResult& result, const ResponseOptions& options);
+
 // Mode labels (dominant motion of each mode of the modal basis) and generalized stiffnesses (the
 // weights that make eigenvector components comparable), for the Floquet table.
 std::vector<std::string> mode_labels(const structure::ModeSet& modes);

@@ -15,7 +15,7 @@ using json = nlohmann::ordered_json;
 
 // modes.json (the keys of `hhcsim modes --json`) and modes.csv (the shapes of `modes --csv`).
 json modes_json(const std::string& case_file, const analysis::RotorAnalysis& rotor, const structure::ModeSet& modes);
-std::string modes_csv(const structure::ModeSet& modes);
+std::string modes_csv(const structure::ModeSet& modes, int stations = 101);
 
 json trim_row_json(const TrimRow& t);
 std::string trim_csv(const std::vector<TrimRow>& rows);
