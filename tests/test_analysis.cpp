@@ -75,3 +75,41 @@ TEST(RotorAnalysis, ControlsOfATrim) {
   EXPECT_EQ(h.theta1c, 0.0);
   EXPECT_EQ(h.theta0, 0.15);
 }
+
+// [blade.damping] modes: a viscous ratio zeta_i on a rotating mode adds 2 zeta_i omega_i M_i to its
+// modal damping and nothing elsewhere; in hover it moves that mode's eigenvalue by about
+// -zeta_i omega_i (exactly so for an uncoupled mode with a small ratio). The soft-in-plane rotor's
+// second lag mode (4.48 /rev), unstable by +0.0023 /rev with quasisteady aerodynamics and no
+// structural damping (docs/stability.md), is stable with 1 % of critical damping.
+TEST(RotorAnalysis, ModalDampingRatiosDampTheirModes) {
+  Case c = load_case(kSoft);
+  const analysis::RotorAnalysis plain(c);
+  const double zeta = 0.01;
+  c.blade.modal_damping_ratio = {0.0, 0.0, 0.0, 0.0, zeta};
+  const analysis::RotorAnalysis damped(c);
+  const auto a = plain.modes(8 * kDeg), b = damped.modes(8 * kDeg);
+  const double omega5 = b->mode(4).frequency_per_rev;
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(b->size(), b->size());
+  expected(4, 4) = 2.0 * zeta * omega5 * b->modal_mass()(4, 4);
+  EXPECT_LE((b->modal_damping() - a->modal_damping() - expected).cwiseAbs().maxCoeff(), 1e-14 * expected(4, 4));
+  EXPECT_EQ(a->modal_mass(), b->modal_mass());
+
+  trim::FullTrimOptions o;
+  o.model.aero = response::AeroModel::quasisteady;
+  const auto t = plain.trim(analysis::TrimMethod::hover, 0.0, o);
+  ASSERT_TRUE(t.converged) << t.failure;
+  const auto second_lag = [](const analysis::HoverSolution& h) {
+    double re = 1e300;
+    for (const auto& e : h.result.eigenvalues)
+      if (e.dominant == "lag" && std::abs(e.imag) > 4.0 && std::abs(e.imag) < 5.0) re = e.real;
+    return re;
+  };
+  const double before = second_lag(plain.hover(plain.controls(t), o.model));
+  const double after = second_lag(damped.hover(plain.controls(t), o.model));
+  ASSERT_LT(before, 1e299);
+  ASSERT_LT(after, 1e299);
+  EXPECT_GT(before, 0.0);  // the undamped rotor's marginal mode (docs/stability.md)
+  EXPECT_LT(after, 0.0);
+  // The shift is -zeta omega to within the mode's small flap-torsion coupling (10 %).
+  EXPECT_NEAR(after - before, -zeta * omega5, 0.1 * zeta * omega5);
+}

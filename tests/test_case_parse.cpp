@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "hhc/case.hpp"
 #include "hhc/structure/modes.hpp"
@@ -191,4 +192,16 @@ TEST(case_parse, SyntaxErrorNamesTheFile) {
 
 TEST(case_parse, MissingFile) {
   EXPECT_THROW(load_case("/nonexistent/case.toml"), InputError);
+}
+
+// [blade.damping] modes: ratios of critical damping per rotating mode, each in [0, 1], an array.
+TEST(case_parse, ModalDampingRatios) {
+  const std::string base = replace(kBase, "[blade.root]", "[blade.damping]\nmodes = [0.0, 0.02, 0.5]\n[blade.root]");
+  const Case c = parse_case(base, "ok.toml");
+  EXPECT_EQ(c.blade.modal_damping_ratio, (std::vector<double>{0.0, 0.02, 0.5}));
+  EXPECT_TRUE(parse_case(kBase, "ok.toml").blade.modal_damping_ratio.empty());
+  expect_error(replace(base, "0.5]", "1.5]"), "blade.damping.modes", "in [0, 1] (got 1.5)");
+  expect_error(replace(base, "[0.0,", "[-0.01,"), "blade.damping.modes", "in [0, 1]");
+  expect_error(replace(base, "[0.0, 0.02, 0.5]", "0.02"), "blade.damping.modes", "an array of numbers");
+  expect_error(replace(base, "[0.0, 0.02, 0.5]", "[0.0, \"x\"]"), "blade.damping.modes");
 }

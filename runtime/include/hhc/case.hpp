@@ -105,6 +105,9 @@ struct Blade {
   double damping_lag = 0.0;           // q_SL / (m0 Omega)
   double damping_flap = 0.0;          // q_SF / (m0 Omega)
   double damping_torsion = 0.0;       // q_ST / (m0 Omega l^2)
+  // Viscous damping ratio zeta_i of the i-th rotating coupled mode (modal damping 2 zeta_i omega_i
+  // M_i added to the modal equations); modes beyond the list have none.
+  std::vector<double> modal_damping_ratio;
   RootCondition root;
 };
 

@@ -325,6 +325,12 @@ Case parse_case(const std::string& text, const std::string& file) {
     c.blade.damping_lag = nonnegative_or(*s, "lag", 0.0, "lag structural damping q_SL/(m0 Omega)");
     c.blade.damping_flap = nonnegative_or(*s, "flap", 0.0, "flap structural damping q_SF/(m0 Omega)");
     c.blade.damping_torsion = nonnegative_or(*s, "torsion", 0.0, "torsion structural damping q_ST/(m0 Omega l^2)");
+    if (auto z = s->numbers("modes")) {
+      if (z->size() > 200) s->fail("modes", "at most 200 modal damping ratios");
+      for (double v : *z)
+        if (!(v >= 0.0 && v <= 1.0)) s->fail("modes", fmt::format("modal damping ratios in [0, 1] (got {:g})", v));
+      c.blade.modal_damping_ratio = *z;
+    }
     s->finish();
   }
 

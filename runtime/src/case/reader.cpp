@@ -110,6 +110,12 @@ std::optional<Distribution> TableReader::distribution(const std::string& key) {
   return d;
 }
 
+std::optional<std::vector<double>> TableReader::numbers(const std::string& key) {
+  const toml::node* n = raw(key);
+  if (n == nullptr) return std::nullopt;
+  return number_array(*this, n, key);
+}
+
 void TableReader::finish() const {
   for (const auto& [k, v] : *table_) {
     const std::string name(k.str());

@@ -24,6 +24,8 @@ class TableReader {
   std::optional<TableReader> table(const std::string& key);
   // A number (uniform) or a table {x = [...], value = [...]}.
   std::optional<Distribution> distribution(const std::string& key);
+  // An array of numbers.
+  std::optional<std::vector<double>> numbers(const std::string& key);
   const toml::node* raw(const std::string& key);
   // Reject every key not read.
   void finish() const;

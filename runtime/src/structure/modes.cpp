@@ -22,6 +22,13 @@ ModeSet::ModeSet(int elements, std::vector<Mode> modes, Eigen::MatrixXd mass, Ei
   Cm_ = Phi.transpose() * damping * Phi;
 }
 
+void ModeSet::add_modal_damping_ratios(const std::vector<double>& zeta) {
+  for (int i = 0; i < size() && i < static_cast<int>(zeta.size()); ++i) {
+    const double omega = std::abs(modes_[static_cast<std::size_t>(i)].frequency_per_rev);
+    Cm_(i, i) += 2.0 * zeta[static_cast<std::size_t>(i)] * omega * Mm_(i, i);
+  }
+}
+
 namespace {
 std::array<int, kElementDofs> local_dofs(int elements, int e) {
   const int a = 5 * e, b = 5 * (e + 1), mid = 5 * (elements + 1) + e;
@@ -200,7 +207,9 @@ ModeSet compute_modes(const Blade& blade, int elements, int count, double collec
     md.dofs = std::move(q);
     modes.push_back(std::move(md));
   }
-  return ModeSet(elements, std::move(modes), model.mass(), model.stiffness(), model.damping());
+  ModeSet set(elements, std::move(modes), model.mass(), model.stiffness(), model.damping());
+  set.add_modal_damping_ratios(blade.modal_damping_ratio);  // [blade.damping] modes
+  return set;
 }
 
 double uncoupled_fundamental(const Blade& blade, int elements, Motion motion) {

@@ -47,6 +47,8 @@ class ModeSet {
   const Eigen::MatrixXd& modal_mass() const { return Mm_; }
   const Eigen::MatrixXd& modal_stiffness() const { return Km_; }
   const Eigen::MatrixXd& modal_damping() const { return Cm_; }
+  // Adds 2 zeta_i omega_i M_ii to the modal damping of mode i (0-based), for each ratio given.
+  void add_modal_damping_ratios(const std::vector<double>& zeta);
 
  private:
   int elements_;
