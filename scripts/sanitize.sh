@@ -37,10 +37,12 @@ status=0
 # all 20,000), and the two finite-difference checks of the exact HHC sensitivities, which repeat the
 # code of HhcSensitivity.ParameterJacobians* (run here) on more harmonics, are left to the Release stage,
 # and so are the two harmonic-balance vs quasilinearization sweeps over the cases (52 s in Release; the
-# same Newton code runs here in HarmonicBalance.ConvergesQuadratically and ...FailsCleanly).
+# same Newton code runs here in HarmonicBalance.ConvergesQuadratically and ...FailsCleanly), and the
+# IBC finite-difference check and the four-trim continuation test (160 s and 179 s here; their code
+# runs here in hhcIbc.HhcEqualsIbcOnTheNonlinearModel and trim_ordered_report_mu04).
 export HHC_FUZZ_ITERATIONS=${HHC_FUZZ_ITERATIONS:-2000}
 ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE 'long|golden' \
-  -E '^HhcSensitivity\.ExactTransferMatchesCentralDifferences|^HarmonicBalance\.ConvergesTo|^HarmonicBalance\.ConvergesForQuasisteady' || status=$?
+  -E '^HhcSensitivity\.ExactTransferMatchesCentralDifferences|^HarmonicBalance\.ConvergesTo|^HarmonicBalance\.ConvergesForQuasisteady|^hhcIbc\.ExactTransferOfIbcMatchesCentralDifferences$|^trim_continuation$' || status=$?
 
 reports=$(find "$LOGS" -type f | sort)
 if [ -n "$reports" ]; then
