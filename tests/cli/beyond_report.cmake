@@ -13,9 +13,10 @@ if(TARGET hhcsim AND HHC_RELAX_PYTHON3)
   set_tests_properties(hhc_relaxation_long PROPERTIES LABELS "long" TIMEOUT 1800)
 endif()
 # hhc_ibc_cli: --inputs validation, 6 x 8 T and the minimum-norm first step of HHC + 2/rev IBC,
-# root-shears measurements, --retrim (quasisteady; ~40 s).
+# root-shears measurements, --retrim, three more controllers with hhc+ibc:2 (quasisteady; ~35 s in
+# Release at load 4, several times that under the sanitizers).
 if(TARGET hhcsim AND HHC_RELAX_PYTHON3)
   add_test(NAME hhc_ibc_cli COMMAND ${HHC_RELAX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ibc_cli.py
     $<TARGET_FILE:hhcsim> ${PROJECT_SOURCE_DIR}/cases/soft_inplane.toml)
-  set_tests_properties(hhc_ibc_cli PROPERTIES LABELS "hhc;cli" TIMEOUT 300)
+  set_tests_properties(hhc_ibc_cli PROPERTIES LABELS "hhc;cli" TIMEOUT 900)
 endif()

@@ -13,6 +13,7 @@
    refused with --step-mu (exit 2); quasisteady, --inputs ibc:2, one iteration: the re-trim at
    theta = 0 is the baseline trim (it starts there, already converged), the 2/rev command moves the
    trim, and the thrust stays trimmed (without --retrim the same loop changes it).
+5. The deterministic, cautious and LMS controllers with hhc+ibc:2 reduce the 4/rev shears.
 """
 import json
 import subprocess
@@ -81,6 +82,26 @@ else:
     # loop changes it by 1.0 %.
     if abs(j["thrust_change_percent"]) > 1e-2:
         fail.append(f"--retrim: thrust changed by {j['thrust_change_percent']:.3e} % (expected trimmed)")
+# 5. The other controllers with a mixed input set (hhc+ibc:2: 8 inputs, 6 shears; quasisteady, three
+# iterations): the minimum-variance controllers and the LMS inverse reduce the vibration index. Observed
+# |Z_3| / |Z_0|: deterministic 4e-4, cautious 0.051, lms < 1e-4; a working loop is below 0.1, an
+# inactive one stays at 1 (the dual controller at its default lambda is not positive definite and
+# holds theta = 0 with HHC inputs as with these, so it is not checked here).
+def norm(z):
+    return sum(x * x for x in z) ** 0.5
+
+
+for ctl in ("deterministic", "cautious", "lms"):
+    argv = [hhcsim, "hhc", case, "--mu", "0.3", "--aero", "quasisteady", "--controller", ctl, "--json",
+            "--inputs", "hhc+ibc:2", "--iterations", "3"]
+    p = subprocess.run(argv, capture_output=True, text=True)
+    if p.returncode != 0:
+        fail.append(f"{ctl} with hhc+ibc:2: exit {p.returncode}: {p.stderr.strip()[-300:]}")
+        continue
+    its = json.loads(p.stdout)["iterations"]
+    ratio = norm(its[-1]["Z"]) / norm(its[0]["Z"])
+    if len(its[-1]["theta_deg"]) != 8 or not ratio < 0.1:
+        fail.append(f"{ctl} with hhc+ibc:2: |Z_3|/|Z_0| = {ratio:.3g}, {len(its[-1]['theta_deg'])} inputs")
 if fail:
     print("\n".join(fail))
     sys.exit(1)
