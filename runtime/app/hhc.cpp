@@ -289,6 +289,28 @@ int run_hhc(const HhcOptions& o) {
       std::cerr << fmt::format("hhcsim hhc: iteration {}: pp shears {:.4e} {:.4e} {:.4e}\n", i,
                                e.loads.hub[0].peak_to_peak, e.loads.hub[1].peak_to_peak, e.loads.hub[2].peak_to_peak);
     }
+  // A controller that held theta (no minimum of its cost, a singular T without a policy, invalid
+  // input) leaves the vibration as it was: said on stderr, not only in iterations[].control_status.
+  {
+    int held = 0;
+    std::string why;
+    for (std::size_t i = 1; i < res.records.size(); ++i) {
+      const control::ControlStatus st = res.records[i].control_status;
+      if (st == control::ControlStatus::kSingular || st == control::ControlStatus::kNotPositiveDefinite ||
+          st == control::ControlStatus::kInvalidInput) {
+        ++held;
+        if (why.empty()) why = control::to_string(st);
+      }
+    }
+    if (held > 0)
+      std::cerr << fmt::format(
+          "hhcsim hhc: warning: the {} controller held theta in {} of {} iterations (control_status {}{}; "
+          "docs/hhc.md section 4)\n",
+          hhcloop::to_string(kind), held, res.records.size() - 1, why,
+          kind == hhcloop::ControllerKind::dual && why == "not-positive-definite"
+              ? ": too much dual probing for this plant, try a smaller --lambda"
+              : "");
+  }
   nlohmann::ordered_json j;
   j["case"] = o.case_file;
   j["mu"] = o.mu;

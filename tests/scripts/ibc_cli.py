@@ -13,7 +13,8 @@
    refused with --step-mu (exit 2); quasisteady, --inputs ibc:2, one iteration: the re-trim at
    theta = 0 is the baseline trim (it starts there, already converged), the 2/rev command moves the
    trim, and the thrust stays trimmed (without --retrim the same loop changes it).
-5. The deterministic, cautious and LMS controllers with hhc+ibc:2 reduce the 4/rev shears.
+5. The deterministic, cautious and LMS controllers with hhc+ibc:2 reduce the 4/rev shears; the dual
+   controller at its default lambda holds theta and hhcsim warns so.
 """
 import json
 import subprocess
@@ -102,6 +103,11 @@ for ctl in ("deterministic", "cautious", "lms"):
     ratio = norm(its[-1]["Z"]) / norm(its[0]["Z"])
     if len(its[-1]["theta_deg"]) != 8 or not ratio < 0.1:
         fail.append(f"{ctl} with hhc+ibc:2: |Z_3|/|Z_0| = {ratio:.3g}, {len(its[-1]['theta_deg'])} inputs")
+# ... and the dual controller at its default lambda holds theta, which hhcsim says on stderr.
+p = subprocess.run([hhcsim, "hhc", case, "--mu", "0.3", "--aero", "quasisteady", "--controller", "dual", "--json",
+                    "--inputs", "hhc+ibc:2", "--iterations", "1"], capture_output=True, text=True)
+if p.returncode != 0 or "held theta in 1 of 1 iterations" not in p.stderr or "smaller --lambda" not in p.stderr:
+    fail.append(f"dual at the default lambda: exit {p.returncode}, no held-theta warning: {p.stderr.strip()[-300:]!r}")
 if fail:
     print("\n".join(fail))
     sys.exit(1)
