@@ -143,7 +143,7 @@ inline std::optional<std::string> unknown_option(CLI::App& app, int argc, char**
     const CLI::Option* opt = detail::find_option(*current, word);
     if (opt == nullptr && current != &app) opt = detail::find_option(app, word);  // options of the root
     const bool short_cluster = word.rfind("--", 0) != 0 && word.size() > 2;
-    if (opt == nullptr || word.rfind("---", 0) == 0)
+    if (opt == nullptr)  // `---json` included: no option's long name starts with '-'
       return "(command line): unknown option '" + word + "'" +
              (current == &app ? std::string() : " for '" + current->get_name() + "'") +
              ": see --help for the options";
