@@ -72,7 +72,7 @@ hhc_module(hubloads DEPENDS response)
 hhc_module(trim DEPENDS hubloads PRIVATE_LIBS fmt::fmt)
 hhc_module(hhc DEPENDS hubloads)
 hhc_module(analysis DEPENDS trim hhc)
-hhc_module(studies DEPENDS analysis)
+hhc_module(studies DEPENDS analysis LIBS Threads::Threads)
 
 # The umbrella: every module (tests, benchmarks, hhcsim and docs/examples/find_package link this).
 # What links it sits above every module, so it may see every public header: the whole include/

@@ -2,9 +2,11 @@
 
 #include <signal.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <mutex>
 #include <string>
 
 namespace hhc::fault {
@@ -47,15 +49,21 @@ const Spec& spec() {
 bool fail_this_write() {
   const Spec& s = spec();
   if (!s.active || s.write_n <= 0) return false;
-  static long count = 0;
+  static std::atomic<long> count{0};  // checked writes may come from several threads
   return ++count == s.write_n;
 }
 
 void point(const char* name) {
   const Spec& s = spec();
   if (!s.active || s.point.empty() || s.point != name) return;
+  static std::mutex m;  // points may be reached from several threads (hhcsim run --jobs)
   static std::map<std::string, long> visits;
-  if (++visits[name] == s.point_n) ::raise(SIGTERM);
+  long n = 0;
+  {
+    const std::lock_guard<std::mutex> lock(m);
+    n = ++visits[name];
+  }
+  if (n == s.point_n) ::raise(SIGTERM);
 }
 
 const char* argument(const char* kind) {

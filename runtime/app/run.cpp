@@ -7,14 +7,21 @@
 // scripts/plot_run.py, /usr/bin/python3 + matplotlib) and the progress.
 // summary.json records every study with `converged`; a study that does not converge is listed as not
 // converged (no values) and the command exits 3 at the end. A bad case file exits 2 before anything
-// is written. --quick: mu = --hhc-mu and quasisteady only.
+// is written. --quick: mu = --hhc-mu and quasisteady only. --jobs N: the independent studies on N
+// threads (studies::run_studies); the files and stdout are those of the serial run (--jobs 1), apart
+// from the timings (summary.json wall_s, the seconds on stdout).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "hhc/analysis/rotor_analysis.hpp"
@@ -37,32 +44,56 @@ using Clock = std::chrono::steady_clock;
 struct RunOptions {
   std::string case_file, out;
   bool no_plots = false;
+  int jobs = 0;  // 0: default_jobs()
   studies::StudyPlan plan;
 };
 
+// --jobs by default: the machine's cores (std::thread::hardware_concurrency; 1 if it cannot tell).
+int default_jobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// Progress on stderr, one whole line per start and per done of a step, [k/N] the step's number in
+// the plan's serial order (the same in a serial and a parallel run). With --jobs > 1 steps overlap
+// (their lines interleave, a step may start before an earlier-numbered one) and every done line adds
+// how many of the N steps have finished. Called from the studies' threads: serialized here.
 class Progress {
  public:
-  explicit Progress(int total) : total_(total) {}
-  void start(const std::string& what) {
-    ++step_;
-    what_ = what;
-    t_ = Clock::now();
-    std::cerr << fmt::format("hhcsim run: [{}/{}] {} ...\n", step_, total_, what_);
+  Progress(int total, bool parallel) : total_(total), parallel_(parallel), steps_(static_cast<std::size_t>(total) + 1) {}
+  void start(int k, const std::string& what) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    Step& s = step(k);
+    s.what = what;
+    s.t = Clock::now();
+    std::cerr << fmt::format("hhcsim run: [{}/{}] {} ...\n", k, total_, what);
   }
-  void done(bool converged) const {
-    std::cerr << fmt::format("hhcsim run: [{}/{}] {}: {} ({:.1f} s)\n", step_, total_, what_,
-                             converged ? "done" : "NOT CONVERGED", seconds_since(t_));
+  void done(int k, bool converged) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const Step& s = step(k);
+    ++finished_;
+    std::string line = fmt::format("hhcsim run: [{}/{}] {}: {} ({:.1f} s", k, total_, s.what,
+                                   converged ? "done" : "NOT CONVERGED", seconds_since(s.t));
+    if (parallel_) line += fmt::format("; {}/{} finished", finished_, total_);
+    std::cerr << line + ")\n";
   }
-  studies::Progress callbacks() {
-    return {[this](const std::string& w) { start(w); }, [this](bool c) { done(c); }};
+  studies::StepProgress callbacks() {
+    return {[this](int k, const std::string& w) { start(k, w); }, [this](int k, bool c) { done(k, c); }};
   }
 
  private:
-  int total_, step_ = 0;
-  std::string what_;
-  Clock::time_point t_;
+  struct Step {
+    std::string what;
+    Clock::time_point t;
+  };
+  Step& step(int k) {
+    if (k < 1 || k > total_) throw std::logic_error(fmt::format("hhcsim run: progress step {} of {}", k, total_));
+    return steps_[static_cast<std::size_t>(k)];
+  }
+  int total_;
+  bool parallel_;
+  std::vector<Step> steps_;  // [1..total]
+  int finished_ = 0;
+  std::mutex mutex_;
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -86,8 +117,8 @@ int run_python(const std::string& script, const std::string& dir) {
   return hhc::process::run({"/usr/bin/python3", script, dir}, po);
 }
 
-json make_figures(const RunOptions& o, Progress& progress) {
-  progress.start("figures (scripts/plot_run.py)");
+json make_figures(const RunOptions& o, Progress& progress, int step) {
+  progress.start(step, "figures (scripts/plot_run.py)");
   json f;
   if (o.no_plots) {
     f = {{"status", "skipped"}, {"reason", "--no-plots"}};
@@ -110,8 +141,8 @@ json make_figures(const RunOptions& o, Progress& progress) {
       }
     }
   }
-  if (f["status"] != "written") std::cerr << "hhcsim run: warning: no figures: " << f["reason"].get<std::string>() << "\n";
-  progress.done(true);
+  if (f["status"] != "written") std::cerr << "hhcsim run: warning: no figures: " + f["reason"].get<std::string>() + "\n";
+  progress.done(step, true);
   return f;
 }
 
@@ -125,8 +156,9 @@ int run_studies(const RunOptions& o) {
   OutputFolder folder(o.out, "hhcsim run", "--out");
   const auto file = [&](const std::string& name) { return folder.file(name); };
 
-  Progress progress(o.plan.steps() + 1);  // + the figures
-  const studies::RunResult r = studies::run_studies(rotor, o.plan, progress.callbacks());
+  const int jobs = o.jobs > 0 ? o.jobs : default_jobs();
+  Progress progress(o.plan.steps() + 1, jobs > 1);  // + the figures
+  const studies::RunResult r = studies::run_studies(rotor, o.plan, progress.callbacks(), jobs);
 
   namespace io = studies::io;
   write_file_atomically(file("modes.json"), io::modes_json(o.case_file, rotor, *r.modes).dump(2) + "\n");
@@ -148,7 +180,7 @@ int run_studies(const RunOptions& o) {
   json summary = io::summary_json(o.case_file, r);
   folder.record({"trim.png", "stability.png", "hubloads.png", "hub_history.png", "phase.png", "linearity.png",
                  "loops.png"});
-  summary["figures"] = make_figures(o, progress);
+  summary["figures"] = make_figures(o, progress, o.plan.steps() + 1);
   const bool all_converged = r.converged();
   summary["converged"] = all_converged;
   summary["wall_s"] = seconds_since(t_start);
@@ -183,6 +215,10 @@ void register_run(CLI::App& app, Action& action) {
   s->add_option("--hhc-mu", o->plan.hhc_mu, "advance ratio of the HHC study (report: 0.3; OH-6A, chapter XI: 0.253)")
       ->check(CLI::Range(0.0, 0.99));
   s->add_flag("--no-plots", o->no_plots, "do not run scripts/plot_run.py");
+  s->add_option("--jobs", o->jobs,
+                "threads for the independent studies (default: the machine's cores; 1: one after the other); "
+                "the output is the same for every N")
+      ->check(CLI::Range(1, 256));
   s->callback([o, &action]() { action = [o]() { return run_studies(*o); }; });
 }
 

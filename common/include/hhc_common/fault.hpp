@@ -9,7 +9,8 @@
 // Points: "write" (a temporary file is half written), "regenerate" (hhc-derive has written its
 // first temporary file into the output folder), "plot" (hhcsim run's plotter child is running),
 // "study" (hhcsim run between two studies, after some result files are written).
-// No timing is involved: the same variable always fails the same operation.
+// No timing is involved: the same variable always fails the same operation. Thread-safe (the counts
+// are shared; with hhcsim run --jobs the "study" point and the writes stay on the main thread).
 #pragma once
 
 namespace hhc::fault {

@@ -32,13 +32,21 @@ std::shared_ptr<const structure::ModeSet> RotorAnalysis::modes(double collective
 
 std::shared_ptr<const structure::ModeSet> RotorAnalysis::modes(double collective, int elements, int count) const {
   const Key key{collective, elements, count};
+  {
+    const std::lock_guard<std::mutex> lock(modes_mutex_);
+    const auto it = modes_.find(key);
+    if (it != modes_.end()) return it->second;
+  }
+  // Computed without the lock (other threads' lookups go on); compute_modes is a pure function of
+  // its arguments, so a set another thread stored meanwhile for this key has the same bits.
+  auto ms = std::make_shared<const structure::ModeSet>(structure::compute_modes(case_.blade, elements, count, collective));
+  const std::lock_guard<std::mutex> lock(modes_mutex_);
   const auto it = modes_.find(key);
   if (it != modes_.end()) return it->second;
   if (order_.size() >= kModeCacheSize) {
     modes_.erase(order_.front());
     order_.erase(order_.begin());
   }
-  auto ms = std::make_shared<const structure::ModeSet>(structure::compute_modes(case_.blade, elements, count, collective));
   modes_.emplace(key, ms);
   order_.push_back(key);
   return ms;

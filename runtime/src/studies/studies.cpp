@@ -1,10 +1,13 @@
 // The studies of `hhcsim run`: hhc/studies/studies.hpp.
 #include "hhc/studies/studies.hpp"
 
+#include "hhc/studies/task_graph.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <stdexcept>
 
@@ -157,6 +160,11 @@ HhcStudy hhc_study(const analysis::RotorAnalysis& rotor, const TrimRow& t, const
 
 OpenLoopStudy open_loop_study(const analysis::RotorAnalysis& rotor, const TrimRow& t, const Eigen::MatrixXd* T_known,
                               const Progress& progress) {
+  return open_loop_study(rotor, t, [T_known] { return T_known; }, progress);
+}
+
+OpenLoopStudy open_loop_study(const analysis::RotorAnalysis& rotor, const TrimRow& t,
+                              const std::function<const Eigen::MatrixXd*()>& T_known, const Progress& progress) {
   const Case& c = rotor.rotor_case();
   OpenLoopStudy r;
   r.mu = t.mu, r.aero = t.aero;
@@ -193,7 +201,7 @@ OpenLoopStudy open_loop_study(const analysis::RotorAnalysis& rotor, const TrimRo
   hhcloop::ClosedLoopOptions lo;
   lo.controller = hhcloop::ControllerKind::fixed_gain;
   lo.iterations = 5;
-  r.fixed_gain = hhcloop::run_closed_loop(*plant, lo, T_known);
+  r.fixed_gain = hhcloop::run_closed_loop(*plant, lo, T_known());
   if (!r.fixed_gain.converged) {
     const auto f = r.fixed_gain.diagnostics;
     return failed(f);
@@ -204,7 +212,8 @@ OpenLoopStudy open_loop_study(const analysis::RotorAnalysis& rotor, const TrimRo
   return r;
 }
 
-RunResult run_studies(const analysis::RotorAnalysis& rotor, const StudyPlan& plan, const Progress& progress) {
+RunResult run_studies(const analysis::RotorAnalysis& rotor, const StudyPlan& plan, const StepProgress& progress,
+                      int jobs) {
   const Case& c = rotor.rotor_case();
   RunResult res;
   res.plan = plan;
@@ -213,53 +222,114 @@ RunResult run_studies(const analysis::RotorAnalysis& rotor, const StudyPlan& pla
   const double hhc_mu = plan.hhc_mu;
   const std::string hhc_aero = plan.hhc_aero();
 
+  // The studies as tasks, added in the serial order (the order of their progress steps); each writes
+  // only its own slot of `res` (sized first) and reads the slots of the tasks it depends on.
+  TaskGraph g;
+  int steps = 0;
+  // The progress of step `k` for a study that reports its own start and done (hhc_study, open_loop_study).
+  const auto step_progress = [&progress](int k) {
+    return Progress{[&progress, k](const std::string& w) { progress.start(k, w); },
+                    [&progress, k](bool ok) { progress.done(k, ok); }};
+  };
+  // Priority 1: the trims at the HHC advance ratio and the HHC and open-loop studies, the longest
+  // chain of the plan (trim -> HHC study -> fixed-gain loop); the rest fills in around it.
+  constexpr int kChain = 1;
+
   // 1. Modes.
-  progress.start("modes");
-  res.modes = rotor.modes(c.collective);
-  progress.done(true);
+  g.add([&, k = ++steps] {
+    progress.start(k, "modes");
+    res.modes = rotor.modes(c.collective);
+    progress.done(k, true);
+  });
 
   // 2. Trim: full trim per aerodynamic model, flap trim.
+  struct TrimTask {
+    double mu;
+    std::string method, aero;
+    TaskGraph::Id task;
+  };
+  std::vector<TrimTask> trim_tasks;
+  res.trims.resize(mus.size() * (aeros.size() + 1));
   for (double mu : mus) {
+    const int priority = mu == hhc_mu ? kChain : 0;
     for (const auto& aero : aeros) {
-      progress.start(fmt::format("full trim mu {:.1f} ({})", mu, aero));
-      res.trims.push_back(trim_row(rotor, analysis::TrimMethod::full, mu, aero));
-      progress.done(res.trims.back().converged);
+      const std::size_t slot = trim_tasks.size();
+      trim_tasks.push_back({mu, "full", aero,
+                            g.add([&, mu, aero, slot, k = ++steps] {
+                              progress.start(k, fmt::format("full trim mu {:.1f} ({})", mu, aero));
+                              res.trims[slot] = trim_row(rotor, analysis::TrimMethod::full, mu, aero);
+                              progress.done(k, res.trims[slot].converged);
+                            }, {}, priority)});
     }
-    progress.start(fmt::format("flap trim mu {:.1f}", mu));
-    res.trims.push_back(trim_row(rotor, analysis::TrimMethod::flap, mu, "quasisteady"));
-    progress.done(res.trims.back().converged);
+    const std::size_t slot = trim_tasks.size();
+    trim_tasks.push_back({mu, "flap", "quasisteady",
+                          g.add([&, mu, slot, k = ++steps] {
+                            progress.start(k, fmt::format("flap trim mu {:.1f}", mu));
+                            res.trims[slot] = trim_row(rotor, analysis::TrimMethod::flap, mu, "quasisteady");
+                            progress.done(k, res.trims[slot].converged);
+                          })});
   }
 
   // 3. Trimmed response (each trimmed with its own aerodynamic model).
-  const auto full_trim_of = [&](double mu, const std::string& aero) -> const TrimRow& {
-    for (const auto& t : res.trims)
-      if (t.method == "full" && t.mu == mu && t.aero == aero) return t;
+  const auto full_trim_of = [&](double mu, const std::string& aero) -> std::size_t {
+    for (std::size_t i = 0; i < trim_tasks.size(); ++i)
+      if (trim_tasks[i].method == "full" && trim_tasks[i].mu == mu && trim_tasks[i].aero == aero) return i;
     throw std::logic_error("no full trim for mu " + std::to_string(mu));
   };
+  res.responses.resize(mus.size() * aeros.size());
+  std::size_t response_slot = 0;
   for (double mu : mus)
     for (const auto& aero : aeros) {
-      progress.start(fmt::format("trimmed response mu {:.1f} ({})", mu, aero));
-      res.responses.push_back(response_row(rotor, full_trim_of(mu, aero)));
-      progress.done(res.responses.back().converged);
+      const std::size_t t = full_trim_of(mu, aero);
+      g.add([&, mu, aero, t, slot = response_slot++, k = ++steps] {
+        progress.start(k, fmt::format("trimmed response mu {:.1f} ({})", mu, aero));
+        res.responses[slot] = response_row(rotor, res.trims[t]);
+        progress.done(k, res.responses[slot].converged);
+      }, {trim_tasks[t].task});
     }
 
-  // 4. HHC at the HHC advance ratio (its trim: the full trim of study 2 with the HHC's model).
+  // A trim at the HHC advance ratio: the full trim of study 2 when it ran one, else a task of its own
+  // (no progress step) writing `extra`.
+  std::deque<TrimRow> extra;  // stable addresses
   const bool mu_done = std::find(mus.begin(), mus.end(), hhc_mu) != mus.end();
-  const bool hhc_trim_done = std::find(aeros.begin(), aeros.end(), hhc_aero) != aeros.end() && mu_done;
-  const TrimRow hhc_trim = hhc_trim_done ? full_trim_of(hhc_mu, hhc_aero)
-                                         : trim_row(rotor, analysis::TrimMethod::full, hhc_mu, hhc_aero);
-  res.hhc = hhc_study(rotor, hhc_trim, progress);
+  struct TrimRef {
+    const TrimRow* row;
+    TaskGraph::Id task;
+  };
+  const auto hhc_mu_trim = [&](const std::string& aero) -> TrimRef {
+    if (mu_done) {
+      const std::size_t t = full_trim_of(hhc_mu, aero);
+      return {&res.trims[t], trim_tasks[t].task};
+    }
+    TrimRow* row = &extra.emplace_back();
+    return {row, g.add([&rotor, row, hhc_mu, aero] { *row = trim_row(rotor, analysis::TrimMethod::full, hhc_mu, aero); },
+                       {}, kChain)};
+  };
+
+  // 4. HHC at the HHC advance ratio (its trim: the full trim of study 2 with the HHC's model).
+  const TrimRef hhc_trim = hhc_mu_trim(hhc_aero);
+  const TaskGraph::Id hhc_task = g.add([&, hhc_trim, k = ++steps] { res.hhc = hhc_study(rotor, *hhc_trim.row, step_progress(k)); },
+                                       {hhc_trim.task}, kChain);
 
   // 4b. Open loop and fixed gain for each aerodynamic model at the HHC advance ratio: the HHC study's
-  // trim and transfer matrix for its aerodynamic model; the others trimmed here unless study 2 did.
-  for (const auto& aero : aeros) {
-    const bool same = aero == hhc_aero;
-    const TrimRow tr = same      ? hhc_trim
-                       : mu_done ? full_trim_of(hhc_mu, aero)
-                                 : trim_row(rotor, analysis::TrimMethod::full, hhc_mu, aero);
-    res.open_loop.push_back(
-        open_loop_study(rotor, tr, same && res.hhc.converged ? &res.hhc.transfer.T : nullptr, progress));
+  // trim and transfer matrix for its aerodynamic model (waited for before the fixed-gain loop: the
+  // HHC study's trim is this study's, so it can always start); the others trimmed here unless study
+  // 2 did.
+  res.open_loop.resize(aeros.size());
+  for (std::size_t a = 0; a < aeros.size(); ++a) {
+    const bool same = aeros[a] == hhc_aero;
+    const TrimRef tr = same ? hhc_trim : hhc_mu_trim(aeros[a]);
+    g.add([&, a, same, tr, hhc_task, k = ++steps] {
+      const auto T_known = [&]() -> const Eigen::MatrixXd* {
+        if (!same) return nullptr;
+        g.wait(hhc_task);
+        return res.hhc.converged ? &res.hhc.transfer.T : nullptr;
+      };
+      res.open_loop[a] = open_loop_study(rotor, *tr.row, T_known, step_progress(k));
+    }, {tr.task}, kChain);
   }
+  if (steps != plan.steps()) throw std::logic_error("run_studies: the plan's steps() does not count its studies");
+  g.run(jobs);
   return res;
 }
 

@@ -5,7 +5,8 @@
 // (structure::apply_frequency_targets) and keeps the tuned blade inside its case (rotor_case().blade),
 // the one source of every rotor and blade property: the models, the hub loads, the trims and the HHC
 // plant all read that case. Mode sets are cached by (collective, elements, count); models are built
-// on them for any response::ModelOptions. The methods return plain result types; non-convergence is
+// on them for any response::ModelOptions. Every method is const and safe to call from several
+// threads at once (the mode cache is guarded by a mutex). The methods return plain result types; non-convergence is
 // a result (`converged` false, with the solver's diagnostics), bad input an hhc::InputError.
 //
 // Nothing else in runtime/, tests/ or bench/ calls structure::compute_modes or constructs a
@@ -14,6 +15,7 @@
 
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -139,6 +141,10 @@ class RotorAnalysis final : public response::ModelSource {
   Case case_;
   std::vector<std::string> notes_;
   using Key = std::tuple<double, int, int>;  // collective, elements, count
+  // The cache is the one thing a const RotorAnalysis changes: guarded, so that the studies of hhcsim
+  // run --jobs may share one analysis across threads (a mode set is computed outside the lock; two
+  // threads asking for the same key compute the same bits, the first one stored is kept).
+  mutable std::mutex modes_mutex_;
   mutable std::map<Key, std::shared_ptr<const structure::ModeSet>> modes_;
   mutable std::vector<Key> order_;  // insertion order, for the bound on the cache
 };

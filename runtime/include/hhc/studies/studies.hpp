@@ -51,6 +51,15 @@ struct Progress {
   std::function<void(bool)> done = [](bool) {};
 };
 
+// Progress of run_studies: start(step, what) and done(step, converged) of each step, `step` its
+// number (1 .. StudyPlan::steps()) in the plan's serial order. With jobs > 1 the calls come from
+// several threads at once (the callee serializes them), steps overlap and may start out of that
+// order; each step still has exactly one start and, unless an exception ends the run, one done.
+struct StepProgress {
+  std::function<void(int, const std::string&)> start = [](int, const std::string&) {};
+  std::function<void(int, bool)> done = [](int, bool) {};
+};
+
 struct TrimRow {
   double mu = 0.0;
   std::string method, aero;  // "full" | "flap"; the trim model's aerodynamics
@@ -142,8 +151,18 @@ HhcStudy hhc_study(const analysis::RotorAnalysis& rotor, const TrimRow& trim, co
 // six increments).
 OpenLoopStudy open_loop_study(const analysis::RotorAnalysis& rotor, const TrimRow& trim,
                               const Eigen::MatrixXd* T_known, const Progress& progress = {});
+// The same, asking for T_known only when the fixed-gain loop needs it (after the baseline, phase
+// and linearity responses), so that those can run while the HHC study computes it.
+OpenLoopStudy open_loop_study(const analysis::RotorAnalysis& rotor, const TrimRow& trim,
+                              const std::function<const Eigen::MatrixXd*()>& T_known, const Progress& progress = {});
 
-// Every study of the plan, in the order above.
-RunResult run_studies(const analysis::RotorAnalysis& rotor, const StudyPlan& plan, const Progress& progress = {});
+// Every study of the plan, its results in the order above. jobs > 1: the independent studies (modes,
+// each trim, each trimmed response once its trim is there, the HHC study and each open-loop study
+// once their trim is there; the HHC model's open-loop study waits for the HHC study's T only before
+// its fixed-gain loop) run on that many threads (TaskGraph); the results are identical to jobs = 1
+// (the serial run), bit for bit. The responses inside one HHC or open-loop study stay serial: each
+// starts from the previous one (PlantOptions::warm_start).
+RunResult run_studies(const analysis::RotorAnalysis& rotor, const StudyPlan& plan, const StepProgress& progress = {},
+                      int jobs = 1);
 
 }  // namespace hhc::studies
