@@ -3,6 +3,11 @@
 
 Usage: /usr/bin/python3 scripts/dossier.py --bin build/bin --out docs [--quick] [--work DIR] [--jobs N]
 
+--jobs N (default: os.cpu_count()) runs N of the independent commands at once (a thread pool, each
+command its own process); their results are kept in one fixed order, so docs/validation.md and the
+figures are the same for every N apart from the timings (meta.elapsed, meta.date). `hhcsim run`
+inside it uses its own default --jobs.
+
 Runs hhcsim (modes, response, trim, run, hhc-open, hhc) and hhc-verify with --json, and, when they
 are built in --bin, the gtest binaries that carry the external checks (with --gtest_filter). Fills
 docs/validation.md.in: a placeholder {{group.name}} is replaced by a value computed from those
@@ -90,13 +95,22 @@ class Jobs:
         return name, r
 
     def run_all(self, nproc):
-        with concurrent.futures.ThreadPoolExecutor(max_workers=nproc) as ex:
-            # longest first: a rough order by tool
-            order = sorted(self.jobs, key=lambda n: 0 if ("consistency" in n or "phase" in n or n.startswith("run")) else 1)
-            for name, r in ex.map(self._run, order):
-                self.res[name] = r
+        """Every command, nproc at a time (each its own process; they share nothing but the
+        read-only case files and write only their own --csv / --out under the work folder). The
+        results are stored in one fixed order whatever the order they finish in, so the dossier is
+        the same for every nproc apart from its timings; progress lines come as commands finish."""
+        # longest first: a rough order by tool
+        order = sorted(self.jobs, key=lambda n: 0 if ("consistency" in n or "phase" in n or n.startswith("run")) else 1)
+        done = {}
+        with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, nproc)) as ex:
+            futures = [ex.submit(self._run, n) for n in order]
+            for k, fut in enumerate(concurrent.futures.as_completed(futures), 1):
+                name, r = fut.result()
+                done[name] = r
                 tag = "ok" if r["rc"] == 0 else f"exit {r['rc']}"
-                sys.stderr.write(f"dossier.py: {name}: {tag} ({r['time']:.1f} s)\n")
+                sys.stderr.write(f"dossier.py: [{k}/{len(order)}] {name}: {tag} ({r['time']:.1f} s)\n")
+        for name in order:
+            self.res[name] = done[name]
 
     def ok(self, name):
         return name in self.res and self.res[name]["rc"] == 0
@@ -1402,13 +1416,18 @@ def main():
     ap.add_argument("--out", required=True, help="docs folder: writes OUT/validation.md and OUT/figures/dossier/")
     ap.add_argument("--quick", action="store_true", help="a small subset (for the ctest)")
     ap.add_argument("--work", help="folder for the runs' CSV files and results.json (default: a temporary folder, removed)")
-    ap.add_argument("--jobs", type=int, default=2, help="parallel runs (default 2)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                    help="commands run at once (default: os.cpu_count(); 1: one after the other); the dossier is "
+                         "the same for every value apart from its timings")
     ap.add_argument("--dump-values", help="also write every computed value to this JSON file")
     ap.add_argument("--reuse", action="store_true",
                     help="development: reuse the runs saved in --work/results.json by an earlier run instead of running")
     ap.add_argument("--template", default=os.path.join(ROOT, "docs", "validation.md.in"))
     ap.add_argument("--report-values", default=os.path.join(ROOT, "scripts", "dossier_report_values.json"))
     a = ap.parse_args()
+    if a.jobs < 1:
+        sys.stderr.write(f"dossier.py: --jobs {a.jobs}: expected a positive number of commands run at once\n")
+        return 2
     t0 = time.time()
     for exe in ("hhcsim", "hhc-verify"):
         if not os.access(os.path.join(a.bin, exe), os.X_OK):

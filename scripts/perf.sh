@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The performance suite (docs/performance.md, Targets): one command builds the benchmarks (Release), runs every
 # benchmark of bench/ in one session with JSON output, times `hhc-derive` and the whole report
-# (`hhcsim run CASE --out DIR` for every case), and writes docs/performance.md through
+# (`hhcsim run CASE --out DIR` for every case, serial, and --jobs 1 vs --jobs 2 without the figures),
+# and writes docs/performance.md through
 # scripts/perf_report.py. Each ratio is measured side by side inside one benchmark executable's run.
 #
 #   scripts/perf.sh [BUILD_DIR]          (default: build; configured here as Release if it does not exist)
@@ -15,6 +16,7 @@
 #   PERF_RESULTS         also keep the combined raw JSON here [not kept]
 #   PERF_JOBS            build jobs [2]
 #   PERF_CPU             CPU the measurements are pinned to with taskset, "none" to not pin [0]
+#   PERF_STUDY_JOBS      --jobs of the parallel `hhcsim run` timings, beside --jobs 1 [2]
 # Exit: 0 written; 1 a benchmark program or the report script failed; 2 bad build directory.
 # A study or benchmark that does not converge is recorded as such in the document (not an exit code).
 set -euo pipefail
@@ -30,8 +32,9 @@ cpu="${PERF_CPU:-0}"
 py=/usr/bin/python3
 [[ -x "$py" ]] || py="$(command -v python3)"
 
-for v in "$reps" "$kreps" "$jobs"; do
-  [[ "$v" =~ ^[1-9][0-9]*$ ]] || { echo "perf.sh: PERF_REPS, PERF_KERNEL_REPS and PERF_JOBS must be positive integers, got '$v'" >&2; exit 2; }
+study_jobs="${PERF_STUDY_JOBS:-2}"
+for v in "$reps" "$kreps" "$jobs" "$study_jobs"; do
+  [[ "$v" =~ ^[1-9][0-9]*$ ]] || { echo "perf.sh: PERF_REPS, PERF_KERNEL_REPS, PERF_JOBS and PERF_STUDY_JOBS must be positive integers, got '$v'" >&2; exit 2; }
 done
 [[ "$kmin" =~ ^[0-9]*\.?[0-9]+$ ]] || { echo "perf.sh: PERF_KERNEL_MIN_TIME must be a number of seconds (e.g. 0.2), got '$kmin'" >&2; exit 2; }
 
@@ -114,8 +117,31 @@ for c in "${cases[@]}"; do
   # The report studied the OH-6A at mu = 0.253 only (chapter XI); the others over mu 0-0.4 (README).
   extra=()
   [[ "$stem" == oh6a ]] && extra=(--mu 0 0.1 0.2 0.253 --hhc-mu 0.253 --aero unsteady)
-  timed "hhcsim run $stem" "$work/run_$stem" "$build/bin/hhcsim" run "$c" --out "$work/run_$stem" "${extra[@]}"
+  # --jobs 1: pinned to one CPU, the serial run (the studies on several cores are timed below).
+  timed "hhcsim run $stem" "$work/run_$stem" "$build/bin/hhcsim" run "$c" --out "$work/run_$stem" "${extra[@]}" --jobs 1
 done
+# 3b. The studies on several cores (docs/performance.md, "Studies on several cores"): each case's
+# plan as above and the soft-in-plane --quick plan, without the figures, with --jobs 1 and with
+# --jobs PERF_STUDY_JOBS, one run each, not pinned (the parallel run needs the cores; the serial one
+# is timed the same way). perf_report.py compares each pair's output folders (timings masked).
+pinned=("${runner[@]}")
+runner=()
+for c in "${cases[@]}"; do
+  stem="$(basename "$c" .toml)"
+  extra=()
+  [[ "$stem" == oh6a ]] && extra=(--mu 0 0.1 0.2 0.253 --hhc-mu 0.253 --aero unsteady)
+  plans=(default)
+  [[ "$stem" == soft_inplane ]] && plans+=(quick)
+  for plan in "${plans[@]}"; do
+    args=("${extra[@]}")
+    [[ "$plan" == quick ]] && args=(--quick)
+    for j in 1 "$study_jobs"; do
+      timed "studies $stem $plan jobs $j" "$work/studies_${stem}_${plan}_$j" \
+        "$build/bin/hhcsim" run "$c" --out "$work/studies_${stem}_${plan}_$j" "${args[@]}" --no-plots --jobs "$j"
+    done
+  done
+done
+runner=("${pinned[@]}")
 cut -d' ' -f1-3 /proc/loadavg > "$work/loadavg_end" 2>/dev/null || echo unknown > "$work/loadavg_end"
 
 # 4. The document.

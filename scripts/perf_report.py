@@ -117,10 +117,21 @@ def collect(a):
         raise InputError(f"{work}/bench: no benchmark JSON (expected bench_*.json from scripts/perf.sh)")
     commands = []
     paths = glob.glob(os.path.join(work, "commands", "*.json"))
-    for path in sorted(paths, key=lambda p: int(os.path.basename(p)[:-5])):
-        c = load_json(path)
+    loaded = [load_json(p) for p in sorted(paths, key=lambda p: int(os.path.basename(p)[:-5]))]
+    serial = {}  # "studies STEM PLAN": the output folder of its --jobs 1 run
+    for c in loaded:
+        m = STUDIES.match(c.get("name", ""))
+        if m and m.group(3) == "1":
+            serial[(m.group(1), m.group(2))] = c.get("out_dir", "")
+    for c in loaded:
+        m = STUDIES.match(c.get("name", ""))
+        if m:
+            c["case"], c["plan"], c["jobs"] = m.group(1), m.group(2), int(m.group(3))
+            ref = serial.get((m.group(1), m.group(2)))
+            if c["jobs"] != 1 and ref and c["exit_code"] == 0:
+                c["differences"] = output_differences(ref, c.get("out_dir", ""))
         summary = os.path.join(c.get("out_dir", ""), "summary.json")
-        if c["name"].startswith("hhcsim run") and os.path.exists(summary):
+        if (c["name"].startswith("hhcsim run") or m) and os.path.exists(summary):
             s = load_json(summary)
             studies = s.get("studies", {})
             c["studies"] = {k: bool(v.get("converged")) for k, v in studies.items()}
@@ -466,6 +477,75 @@ def command_rows(R):
     return [c for c in R.commands if c.get("name", "").startswith("hhcsim run")]
 
 
+# "studies STEM PLAN jobs N": the timings of hhcsim run --jobs (scripts/perf.sh step 3b).
+STUDIES = re.compile(r"^studies (\S+) (default|quick) jobs (\d+)$")
+WALL_LINE = re.compile(rb'^(\s*"wall_s": )[-+0-9.eE]+(,?)$', re.M)
+
+
+def output_differences(a, b):
+    """Files of output folders a and b that differ, the timing (summary.json wall_s) masked; the
+    same comparison as ctest run_jobs_identical (tests/scripts/run_jobs_identical.py)."""
+    try:
+        fa, fb = sorted(os.listdir(a)), sorted(os.listdir(b))
+    except OSError as e:
+        return [f"cannot list: {e}"]
+    if fa != fb:
+        return [f"file sets differ: {sorted(set(fa) ^ set(fb))}"]
+    out = []
+    for name in fa:
+        with open(os.path.join(a, name), "rb") as f:
+            da = f.read()
+        with open(os.path.join(b, name), "rb") as f:
+            db = f.read()
+        if name == "summary.json":
+            da, db = WALL_LINE.sub(rb"\1T\2", da), WALL_LINE.sub(rb"\1T\2", db)
+        if da != db:
+            out.append(name)
+    return out
+
+
+def section_parallel(R):
+    lines = ["## Studies on several cores", "",
+             "`hhcsim run --jobs N` runs the independent studies on N threads (docs/cli.md, docs/architecture.md",
+             "\"Studies\"). Timed by `scripts/perf.sh` (one run each, not pinned, without the figures): each case's",
+             "plan of the table below and the soft-in-plane `--quick` plan, with `--jobs 1` and `--jobs N`.",
+             "Speed-up = wall(jobs 1) / wall(jobs N); CPU = user + system. \"output\" compares the two output",
+             "folders byte for byte with `summary.json`'s `wall_s` masked (as ctest `run_jobs_identical` does).",
+             "The machine's load (Machine and build) counts: on a shared machine the parallel run waits for",
+             "the second core.", ""]
+    runs = [c for c in R.commands if STUDIES.match(c.get("name", ""))]
+    if not runs:
+        return lines + ["No `studies` timings in this perf.sh run.", ""]
+    pairs = {}
+    for c in runs:
+        pairs.setdefault((c["case"], c["plan"]), {})[c["jobs"]] = c
+    n = max((j for p in pairs.values() for j in p), default=1)
+    lines += [f"| case | plan | wall, jobs 1 | wall, jobs {n} | speed-up | CPU, jobs 1 / jobs {n} | output |",
+              "|---|---|---:|---:|---:|---:|---|"]
+    tot1 = totn = 0.0
+    k = 0
+    for (case, plan), p in pairs.items():
+        a, b = p.get(1), p.get(n)
+        if not a or not b:
+            continue
+        cpu = lambda c: c["user_s"] + c["sys_s"]
+        if a["exit_code"] or b["exit_code"]:
+            out = f"exit {a['exit_code']} / {b['exit_code']}"
+        elif "differences" not in b:
+            out = "not compared"
+        else:
+            out = "identical" if not b["differences"] else "DIFFERS: " + ", ".join(b["differences"])
+        lines.append(f"| {case} | {plan} | {ftime(a['wall_s'])} | {ftime(b['wall_s'])} | "
+                     f"{a['wall_s'] / b['wall_s']:.2f}x | {ftime(cpu(a))} / {ftime(cpu(b))} | {out} |")
+        if plan == "default":
+            tot1 += a["wall_s"]
+            totn += b["wall_s"]
+            k += 1
+    if totn > 0:
+        lines.append(f"| every case, default plan (sum of {k}) | | {ftime(tot1)} | {ftime(totn)} | {tot1 / totn:.2f}x | | |")
+    return lines + [""]
+
+
 def section_commands(R):
     lines = ["## Whole report and code generation", "",
              "Timed end to end by `scripts/perf.sh` (one run each): `hhc-derive --out DIR` (derive and emit every",
@@ -476,6 +556,8 @@ def section_commands(R):
              "and its children.", "",
              "| command | CPU | wall | exit code | studies converged |", "|---|---:|---:|---:|---|"]
     for c in R.commands:
+        if STUDIES.match(c.get("name", "")):
+            continue  # section_parallel
         for key in ("name", "wall_s", "user_s", "sys_s", "exit_code"):
             if key not in c:
                 raise InputError(f"{R.path}: commands: entry {c.get('name', '?')}: missing key '{key}'")
@@ -591,7 +673,7 @@ def render(a):
     R = Results(load_json(a.results), a.results)
     lines = [INTRO]
     for sec in (section_machine, section_targets, section_kernels, section_response, section_trim, section_hhc,
-                section_commands):
+                section_commands, section_parallel):
         lines += sec(R)
     text = "\n".join(lines).rstrip("\n") + "\n\n" + NOTES
     out = a.output

@@ -33,7 +33,7 @@ file(READ ${doc} text)
 set(pos -1)
 foreach(h "# Performance" "## Machine and build" "## Targets" "## Kernels" "## Response and Floquet"
           "## Trim" "## HHC: transfer matrix + five closed-loop iterations" "## Whole report and code generation"
-          "## Notes")
+          "## Studies on several cores" "## Notes")
   string(FIND "${text}" "\n${h}\n" at)
   if(h STREQUAL "# Performance")
     string(FIND "${text}" "${h}\n" at)
@@ -83,13 +83,15 @@ foreach(s "| aero_unsteady |" "| aero_unsteady_ordered_report |" "| aero_unstead
           "| response + Floquet, `--jacobian fd` |" "B(psi) not tabulated" "| hub loads of the converged response |"
           "| full trim, mu = 0.3, quasisteady |" "| full trim, mu = 0.3, unsteady |" "| case setup"
           "| quasisteady | increments |" "| quasisteady | exact |" "| unsteady | increments |" "| unsteady | exact |"
-          "total: exact / increments" "`hhc-derive --out" "`hhcsim run cases/soft_inplane.toml")
+          "total: exact / increments" "`hhc-derive --out" "`hhcsim run cases/soft_inplane.toml"
+          "## Studies on several cores" "| soft_inplane | default |" "| soft_inplane | quick |"
+          "| every case, default plan (sum of 1) |")
   string(FIND "${text}" "${s}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "performance.md: missing '${s}'")
   endif()
 endforeach()
-foreach(s "not run" "error:" "n/a")
+foreach(s "not run" "error:" "n/a" "not compared" "DIFFERS" "`studies ")
   string(FIND "${text}" "${s}" at)
   if(NOT at EQUAL -1)
     message(FATAL_ERROR "performance.md: '${s}' for a benchmark the fixture has")
