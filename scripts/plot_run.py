@@ -6,6 +6,9 @@ Usage: /usr/bin/python3 scripts/plot_run.py DIR
 Writes (each through a temporary name, renamed when complete):
   DIR/trim.png       theta0, theta1s, theta1c (deg), lambda, alpha (deg) vs mu, full and flap trim
   DIR/stability.png  Floquet real parts (per rev) vs mu, one series per generalized coordinate
+  DIR/stability_map.png  the stability map (DIR/stability_map.csv): damping (real part) and frequency
+                     (imaginary part, per rev) vs mu, one colour per tracked structural branch, one
+                     line style per analysis (quasisteady, unsteady full, unsteady frozen H)
   DIR/hubloads.png   N_b/rev peak-to-peak of the six hub loads (/ I_b), C_T and C_P vs mu
   DIR/hub_history.png  hub-load time history at the HHC advance ratio (DIR/hub_history.csv): the six fixed-frame
                      hub loads and the rotating root loads of one blade vs psi, per aerodynamic model
@@ -88,6 +91,39 @@ def plot_stability(folder):
         a.grid(True, alpha=0.3)
         a.legend(fontsize=7)
     save(fig, folder, "stability.png")
+
+
+# Line style per analysis of the stability map (aero, linearization).
+MAP_STYLES = {("quasisteady", "none"): ("-", "o", "quasisteady"),
+              ("unsteady", "full"): ("--", "s", "unsteady, full"),
+              ("unsteady", "frozen-H"): (":", "^", "unsteady, frozen H")}
+
+
+def plot_stability_map(folder):
+    path = os.path.join(folder, "stability_map.csv")
+    if not os.path.exists(path):
+        return
+    rs = rows(folder, "stability_map.csv")
+    branches = []
+    for r in rs:
+        if r["branch"] not in branches:
+            branches.append(r["branch"])
+    colour = {b: "C%d" % (i % 10) for i, b in enumerate(branches)}
+    fig, ax = plt.subplots(1, 2, figsize=(14, 5.5))
+    for (aero, lin, branch), s in series(rs, ["aero", "linearization", "branch"]).items():
+        ls, mk, name = MAP_STYLES.get((aero, lin), ("-.", "x", f"{aero}, {lin}"))
+        mu = [float(r["mu"]) for r in s]
+        for a, col in zip(ax, ["real", "imag"]):
+            a.plot(mu, [float(r[col]) for r in s], ls=ls, marker=mk, ms=4, color=colour[branch], label=f"{branch} ({name})")
+    ax[0].axhline(0.0, color="k", lw=0.8)
+    ax[0].set_ylabel("real part (per rev): damping, > 0 unstable")
+    ax[1].set_ylabel("imaginary part (per rev): frequency")
+    for a in ax:
+        a.set_xlabel("mu")
+        a.grid(True, alpha=0.3)
+    ax[1].legend(fontsize=6, ncol=2)
+    fig.suptitle("Stability map: structural branches tracked over mu (- quasisteady, -- unsteady full, : unsteady frozen H)")
+    save(fig, folder, "stability_map.png")
 
 
 def plot_hubloads(folder):
@@ -220,6 +256,7 @@ def main():
     folder = sys.argv[1]
     plot_trim(folder)
     plot_stability(folder)
+    plot_stability_map(folder)
     plot_hubloads(folder)
     plot_hub_history(folder)
     plot_phase(folder)

@@ -155,7 +155,7 @@ nlohmann::ordered_json eval_json(const hhcloop::PlantEvaluation& e) {
   j["CP"] = e.loads.CP;
   j["CH"] = e.loads.CH;
   nlohmann::ordered_json f = nlohmann::ordered_json::array();
-  for (const auto& x : e.floquet) f.push_back({{"real", x.real}, {"imag", x.imag}, {"dominant", x.dominant}, {"mode", x.mode}});
+  for (const auto& x : e.floquet) f.push_back({{"real", x.real}, {"imag", x.imag}, {"dominant", x.dominant}, {"mode", x.mode}, {"branch", x.branch}});
   j["floquet"] = f;
   for (int i = 0; i < 6; ++i) j["root_loads"][hubloads::root_name(i)] = harmonics_json(e.loads.root[static_cast<std::size_t>(i)]);
   j["response_iterations"] = e.response_iterations;

@@ -244,7 +244,7 @@ Built build(const SimOptions& o, bool hover, TrimOutcome* trimmed) {
 nlohmann::ordered_json exponents_json(const std::vector<response::FloquetExponent>& v) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (const auto& e : v)
-    a.push_back({{"real", e.real}, {"imag", e.imag}, {"dominant", e.dominant}, {"mode", e.mode}});
+    a.push_back({{"real", e.real}, {"imag", e.imag}, {"dominant", e.dominant}, {"mode", e.mode}, {"branch", e.branch}});
   return a;
 }
 
@@ -253,7 +253,7 @@ nlohmann::ordered_json exponents_json(const std::vector<response::FloquetExponen
 nlohmann::ordered_json structural_json(const std::vector<response::AugmentedExponent>& v) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (const auto& e : v)
-    a.push_back({{"real", e.real}, {"imag", e.imag}, {"dominant", e.dominant}, {"mode", e.mode},
+    a.push_back({{"real", e.real}, {"imag", e.imag}, {"dominant", e.dominant}, {"mode", e.mode}, {"branch", e.branch},
                  {"participation", e.participation}});
   return a;
 }
@@ -385,7 +385,7 @@ int run_hover(const SimOptions& o) {
                              b.controls.lambda, r.iterations);
     std::cout << fmt::format("  C_T {:.6f}  C_P {:.4e}  figure of merit {:.4f}\n", hl.CT, hl.CP, fm);
     for (const auto& e : r.eigenvalues)
-      std::cout << fmt::format("  {:>8.5f} {:+9.5f}i  mode {} ({})\n", e.real, e.imag, e.mode, e.dominant);
+      std::cout << fmt::format("  {:>8.5f} {:+9.5f}i  {} (mode {})\n", e.real, e.imag, e.branch, e.mode);
     print_aero_summary(hs.aerodynamic);
   }
   return 0;
@@ -527,7 +527,7 @@ int run_response(const SimOptions& o) {
     std::cout << fmt::format("response: mu {:.3f}, {} iterations, converged ({} {:.2e})\n", o.mu, r.iterations,
                              o.convergence, norms.empty() ? 0.0 : norms.back());
     for (const auto& e : r.floquet)
-      std::cout << fmt::format("  {:>9.5f} {:+9.5f}i  mode {} ({})\n", e.real, e.imag, e.mode, e.dominant);
+      std::cout << fmt::format("  {:>9.5f} {:+9.5f}i  {} (mode {})\n", e.real, e.imag, e.branch, e.mode);
     print_aero_summary(aug.aerodynamic);
     std::cout << (floquet_max_real > 0.0 ? fmt::format("UNSTABLE: largest Floquet real part {:+.5f}/rev\n", floquet_max_real)
                                          : std::string("stable\n"));

@@ -3,7 +3,7 @@
 // The studies are library code (hhc/studies/studies.hpp: modes, trims, trimmed responses, HHC
 // transfer matrix and cautious closed loop, open loop and fixed gain per aerodynamic model) and so
 // are their writers (hhc/studies/io.hpp); this file keeps the flags, the files, the figures
-// (trim.png, stability.png, hubloads.png, hub_history.png, phase.png, linearity.png, loops.png by
+// (trim.png, stability.png, stability_map.png, hubloads.png, hub_history.png, phase.png, linearity.png, loops.png by
 // scripts/plot_run.py, /usr/bin/python3 + matplotlib) and the progress.
 // summary.json records every study with `converged`; a study that does not converge is listed as not
 // converged (no values) and the command exits 3 at the end. A bad case file exits 2 before anything
@@ -132,7 +132,7 @@ json make_figures(const RunOptions& o, Progress& progress, int step) {
       const int rc = run_python(script, o.out);
       if (rc == 0) {
         f = {{"status", "written"},
-             {"files", {"trim.png", "stability.png", "hubloads.png", "hub_history.png", "phase.png", "linearity.png",
+             {"files", {"trim.png", "stability.png", "stability_map.png", "hubloads.png", "hub_history.png", "phase.png", "linearity.png",
                         "loops.png"}}};
       } else if (rc == 4) {
         f = {{"status", "skipped"}, {"reason", "matplotlib is not installed for /usr/bin/python3"}};
@@ -167,6 +167,8 @@ int run_studies(const RunOptions& o) {
   write_file_atomically(file("trim.csv"), io::trim_csv(r.trims));
   write_file_atomically(file("response.csv"), io::response_csv(r.responses, rotor.rotor_case().discretization.modes));
   write_file_atomically(file("floquet.csv"), io::floquet_csv(r.responses));
+  // The stability map: a post-pass tracking the branches over mu (docs/stability.md section 5).
+  write_file_atomically(file("stability_map.csv"), io::stability_map_csv(studies::stability_map(r.responses)));
   // The hub-load time history at the HHC advance ratio (0.3; the OH-6A's 0.253).
   write_file_atomically(file("hub_history.csv"), io::hub_history_csv(r.responses, o.plan.hhc_mu));
   write_file_atomically(file("hhc.json"), io::hhc_json(o.case_file, r.hhc).dump(2) + "\n");
@@ -178,7 +180,7 @@ int run_studies(const RunOptions& o) {
   write_file_atomically(file("loops.csv"), io::loops_csv(r.open_loop));
 
   json summary = io::summary_json(o.case_file, r);
-  folder.record({"trim.png", "stability.png", "hubloads.png", "hub_history.png", "phase.png", "linearity.png",
+  folder.record({"trim.png", "stability.png", "stability_map.png", "hubloads.png", "hub_history.png", "phase.png", "linearity.png",
                  "loops.png"});
   summary["figures"] = make_figures(o, progress, o.plan.steps() + 1);
   const bool all_converged = r.converged();

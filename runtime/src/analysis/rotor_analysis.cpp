@@ -1,6 +1,8 @@
 // One analysis pipeline: hhc/analysis/rotor_analysis.hpp.
 #include "hhc/analysis/rotor_analysis.hpp"
 
+#include "hhc/response/branches.hpp"
+
 #include <algorithm>
 
 #include <utility>
@@ -150,6 +152,8 @@ ResponseSolution RotorAnalysis::response(const response::Controls& controls, con
         r.converged = false;
         r.failure = s.augmented.failure;
       } else {
+        // The physical branch per identified mode, as frozen H's (docs/stability.md section 5).
+        response::place_full_on_branches(*s.modal.model, controls, r.y, r.H, ro, s.modal.labels, s.augmented.structural);
         r.transition = s.augmented.transition;
         for (const auto& e : s.augmented.structural) r.floquet.push_back(e);
         r.time_total_s += s.augmented.time_s;
@@ -157,6 +161,47 @@ ResponseSolution RotorAnalysis::response(const response::Controls& controls, con
     }
   }
   return s;
+}
+
+StabilitySolution RotorAnalysis::stability(const ResponseSolution& s, const response::ResponseOptions& options,
+                                           response::Linearization linearization) const {
+  StabilitySolution out;
+  out.linearization = linearization;
+  const auto& r = s.result;
+  if (!r.converged) {
+    out.failure = r.failure.empty() ? "the response did not converge" : r.failure;
+    return out;
+  }
+  const bool unsteady = s.modal.model->options().aero == response::AeroModel::unsteady;
+  if (!unsteady || linearization == s.linearization) {
+    // The solution's own analysis (quasisteady: the one analysis; ResponseSolution::linearization
+    // is frozen_H unless the full linearization replaced its Floquet exponents).
+    out.converged = true;
+    out.structural = r.floquet;
+    if (s.linearization == response::Linearization::full) out.aerodynamic = s.augmented.aerodynamic;
+    return out;
+  }
+  if (linearization == response::Linearization::full) {
+    response::AugmentedFloquet aug;
+    const double rtol = response::next_rtol(r, options);  // as RotorAnalysis::response
+    if (!response::augmented_floquet(*s.modal.model, s.controls, r.y, r.H, options, rtol, s.modal.labels, aug)) {
+      out.failure = aug.failure;
+      return out;
+    }
+    response::place_full_on_branches(*s.modal.model, s.controls, r.y, r.H, options, s.modal.labels, aug.structural);
+    out.converged = true;
+    for (const auto& e : aug.structural) out.structural.push_back(e);
+    out.aerodynamic = std::move(aug.aerodynamic);
+    return out;
+  }
+  response::FrozenFloquet fz;
+  if (!response::frozen_floquet(*s.modal.model, s.controls, r.y, &r.H, &r.H_TS, options, s.modal.labels, fz)) {
+    out.failure = fz.failure;
+    return out;
+  }
+  out.converged = true;
+  out.structural = std::move(fz.floquet);
+  return out;
 }
 
 hubloads::HubLoads RotorAnalysis::hub_loads(const ResponseSolution& s, HubQuadrature q,

@@ -1,5 +1,7 @@
 #include "hhc/response/augmented.hpp"
 
+#include "hhc/response/branches.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -121,7 +123,9 @@ void label_exponents(const Eigen::MatrixXcd& V, int m, int ns, const std::vector
     for (int k = 0; k < m; ++k) pm(k, i) = (p(k, i) + p(m + k, i)) / tot;
     for (int s = 0; s < ns; ++s) ps(s, i) = (p(2 * m + 2 * s, i) + p(2 * m + 2 * s + 1, i)) / tot;
   }
-  // The 2m eigenvalues with the largest structural participation are the structural ones.
+  // The 2m eigenvalues with the largest structural participation are the structural ones (a
+  // conjugate pair as one: both or neither).
+  const std::vector<int> partner = conjugate_partners(V);
   std::vector<int> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   auto excluded = [&](int i) { return not_structural && (*not_structural)[static_cast<std::size_t>(i)]; };
@@ -130,8 +134,19 @@ void label_exponents(const Eigen::MatrixXcd& V, int m, int ns, const std::vector
     return pm.col(a).sum() > pm.col(b).sum();
   });
   std::vector<bool> structural(static_cast<std::size_t>(n), false);
-  for (int r = 0; r < std::min(2 * m, n); ++r)
-    if (!excluded(order[static_cast<std::size_t>(r)])) structural[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])] = true;
+  int chosen = 0;
+  for (int i : order) {
+    if (chosen >= 2 * m) break;
+    if (excluded(i) || structural[static_cast<std::size_t>(i)]) continue;
+    const int p2 = partner[static_cast<std::size_t>(i)];
+    if (p2 >= 0 && !excluded(p2)) {
+      if (chosen + 2 > 2 * m) continue;
+      structural[static_cast<std::size_t>(p2)] = true;
+      ++chosen;
+    }
+    structural[static_cast<std::size_t>(i)] = true;
+    ++chosen;
+  }
   // Greedy assignment, capacity two per mode (per station): the largest participations first.
   auto assign = [&](const Eigen::MatrixXd& part, bool want_structural, std::vector<int>& owner) {
     owner.assign(static_cast<std::size_t>(n), -1);
@@ -155,16 +170,31 @@ void label_exponents(const Eigen::MatrixXcd& V, int m, int ns, const std::vector
         owner[static_cast<std::size_t>(i)] = static_cast<int>(k);
       }
   };
-  std::vector<int> om, os;
-  assign(pm, true, om);
+  // Structural: one conjugate pair (or real pair) per vacuum mode, by the optimal assignment of
+  // largest total participation (branches.hpp); aerodynamic: the greedy above, two per station.
+  std::vector<int> om = assign_structural(pm, structural, partner), os;
   if (ns > 0) assign(ps, false, os);
+  const std::vector<std::string> names = branch_names(labels);
   for (int i = 0; i < n; ++i) {
     AugmentedExponent& e = out[static_cast<std::size_t>(i)];
     e.structural = structural[static_cast<std::size_t>(i)];
+    // Displacement part of the eigenvector, unit norm, largest component real positive (tracking).
+    e.shape = V.col(i).head(m);
+    if (e.shape.norm() > 0.0) {
+      Eigen::Index big = 0;
+      e.shape.cwiseAbs().maxCoeff(&big);
+      e.shape *= std::conj(e.shape(big)) / (std::abs(e.shape(big)) * e.shape.norm());
+    }
     if (e.structural) {
-      const int k = om[static_cast<std::size_t>(i)];
+      int k = om[static_cast<std::size_t>(i)];
+      if (k < 0) {  // not reached: at most 2m structural eigenvalues, one item per mode
+        Eigen::Index kk = 0;
+        pm.col(i).maxCoeff(&kk);
+        k = static_cast<int>(kk);
+      }
       e.mode = k + 1;
       e.dominant = k < static_cast<int>(labels.size()) ? labels[static_cast<std::size_t>(k)] : "";
+      e.branch = k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)] : "mode " + std::to_string(k + 1);
       e.participation = pm(k, i);
       e.station = 0;
       e.station_x = 0.0;
@@ -172,6 +202,7 @@ void label_exponents(const Eigen::MatrixXcd& V, int m, int ns, const std::vector
       const int s = os[static_cast<std::size_t>(i)];
       e.mode = 0;
       e.dominant = "aerodynamic";
+      e.branch = "aerodynamic " + std::to_string(s + 1);
       e.station = s + 1;
       e.station_x = s < static_cast<int>(station_x.size()) ? station_x[static_cast<std::size_t>(s)] : 0.0;
       e.participation = ps(s, i);

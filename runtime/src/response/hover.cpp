@@ -1,5 +1,7 @@
 #include "hhc/response/hover.hpp"
 
+#include "hhc/response/augmented.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -35,7 +37,7 @@ void eval_hover(const BladeModel& model, const Controls& c, const Eigen::VectorX
 }  // namespace
 
 HoverResult solve_hover(const BladeModel& model, const Controls& c0, const HoverOptions& opt,
-                        const std::vector<std::string>& labels, const std::vector<double>& weights) {
+                        const std::vector<std::string>& labels, const std::vector<double>& /*weights: unused*/) {
   if (c0.theta1s != 0.0 || c0.theta1c != 0.0 || c0.hhc.theta_0s != 0.0 || c0.hhc.theta_0c != 0.0 ||
       c0.hhc.theta_cs != 0.0 || c0.hhc.theta_cc != 0.0 || c0.hhc.theta_ss != 0.0 || c0.hhc.theta_sc != 0.0 ||
       std::any_of(c0.ibc.begin(), c0.ibc.end(), [](const control::IbcHarmonic& h) { return h.s != 0.0 || h.c != 0.0; }))
@@ -78,13 +80,14 @@ HoverResult solve_hover(const BladeModel& model, const Controls& c0, const Hover
   r.S.bottomLeftCorner(m, m) = -A.solve(ev.R_y);
   r.S.bottomRightCorner(m, m) = -A.solve(ev.R_yd);
   Eigen::EigenSolver<Eigen::MatrixXd> es(r.S);
+  // Identification by participation, one conjugate pair per vacuum mode (label_exponents,
+  // docs/stability.md section 5).
+  std::vector<AugmentedExponent> id;
+  label_exponents(es.eigenvectors(), m, 0, labels, {}, id);
   for (int j = 0; j < 2 * m; ++j) {
-    FloquetExponent e;
+    FloquetExponent e = id[static_cast<std::size_t>(j)];
     e.real = es.eigenvalues()(j).real();
     e.imag = es.eigenvalues()(j).imag();
-    const int k = dominant_coordinate(es.eigenvectors().col(j), m, weights);
-    e.mode = k + 1;
-    e.dominant = k < static_cast<int>(labels.size()) ? labels[static_cast<std::size_t>(k)] : "";
     r.eigenvalues.push_back(e);
   }
   std::stable_sort(r.eigenvalues.begin(), r.eigenvalues.end(), [](const FloquetExponent& a, const FloquetExponent& b) {

@@ -1,5 +1,8 @@
 #include "hhc/response/periodic.hpp"
 
+#include "hhc/response/augmented.hpp"
+#include "hhc/response/branches.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
@@ -10,6 +13,7 @@
 
 #include "hhc/constants.hpp"
 #include "hhc/response/cvode.hpp"
+#include "hhc/response/floquet_integrator.hpp"
 #include "hhc/response/harmonic_balance.hpp"
 #include "hhc/response/unsteady.hpp"
 
@@ -82,7 +86,7 @@ void linearize(const BladeModel& model, const Controls& c, const FourierSeries& 
 
 std::vector<FloquetExponent> floquet_exponents(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& Bbar,
                                                const std::vector<std::string>& labels,
-                                               const std::vector<double>& weights) {
+                                               const std::vector<double>& /*weights: unused, see the header*/) {
   const int n = static_cast<int>(Phi.rows()), m = n / 2;
   Eigen::EigenSolver<Eigen::MatrixXd> es(Phi);
   Eigen::EigenSolver<Eigen::MatrixXd> eb(Bbar);
@@ -90,6 +94,8 @@ std::vector<FloquetExponent> floquet_exponents(const Eigen::MatrixXd& Phi, const
   const Eigen::VectorXcd lb = eb.eigenvalues();
   std::vector<bool> used(static_cast<std::size_t>(n), false);
   std::vector<FloquetExponent> out;
+  std::vector<AugmentedExponent> id;
+  label_exponents(es.eigenvectors(), m, 0, labels, {}, id);
   for (int j = 0; j < n; ++j) {
     FloquetExponent fe;
     const std::complex<double> Lj = L(j);
@@ -113,20 +119,57 @@ std::vector<FloquetExponent> floquet_exponents(const Eigen::MatrixXd& Phi, const
       imag += std::round(lb(best).imag() - imag);
     }
     fe.imag = imag;
-    // Dominant generalized coordinate: largest displacement component of the eigenvector.
-    // Dominant generalized coordinate: largest generalized-mass-weighted displacement of the
-    // eigenvector (mode shapes are normalized by tip displacement or tip twist, so raw amplitudes
-    // of flap and torsion coordinates are not comparable).
-    const int k = dominant_coordinate(es.eigenvectors().col(j), m, weights);
-    fe.mode = k + 1;
-    fe.dominant = k < static_cast<int>(labels.size()) ? labels[static_cast<std::size_t>(k)] : "";
+    // Identification by participation, one conjugate pair per vacuum mode (as the full
+    // linearization's, label_exponents; docs/stability.md section 5).
+    const AugmentedExponent& a = id[static_cast<std::size_t>(j)];
+    fe.mode = a.mode;
+    fe.dominant = a.dominant;
+    fe.branch = a.branch;
+    fe.shape = a.shape;
     out.push_back(fe);
   }
+  // The physical branch per identified mode: nearest the averaged-system eigenvalues identified with
+  // the same mode (branches.hpp; the global nearest multiplier above can pick another mode's branch
+  // when a mode's multipliers lock, e.g. the first flap mode near 1/rev at mu 0.4).
+  std::vector<AugmentedExponent> avg;
+  label_exponents(eb.eigenvectors(), m, 0, labels, {}, avg);
+  std::vector<FloquetExponent> averaged;
+  for (int i = 0; i < n; ++i) {
+    FloquetExponent a = avg[static_cast<std::size_t>(i)];
+    a.real = lb(i).real();
+    a.imag = lb(i).imag();
+    averaged.push_back(a);
+  }
+  place_on_branches(out, averaged);
   std::stable_sort(out.begin(), out.end(), [](const FloquetExponent& a, const FloquetExponent& b) {
     if (a.mode != b.mode) return a.mode < b.mode;
     return a.imag > b.imag;
   });
   return out;
+}
+
+bool frozen_floquet(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries* H,
+                    const FourierSeries* H_TS, const ResponseOptions& opt, const std::vector<std::string>& labels,
+                    FrozenFloquet& out) {
+  const int NT = std::max(opt.tabulate, 4 * y.harmonics() + 1) | 1;
+  std::vector<Eigen::MatrixXd> samples(static_cast<std::size_t>(NT));
+  Eigen::VectorXd f;
+  for (int j = 0; j < NT; ++j)
+    linearize(model, c, y, H, H_TS, 2 * kPi * j / NT, opt.jacobian, opt.fd_step, samples[static_cast<std::size_t>(j)], f);
+  const PeriodicMatrix Bt = PeriodicMatrix::from_samples(samples);
+  MonodromyOptions mo;
+  mo.tolerance = opt.floquet_tolerance;
+  MonodromyInfo info;
+  out.transition = monodromy_magnus4(Bt, mo, &info);
+  out.steps = info.steps;
+  out.error_estimate = info.error_estimate;
+  if (!info.converged) {
+    out.failure = "Floquet monodromy: Magnus error estimate " + std::to_string(info.error_estimate) + " above " +
+                  std::to_string(mo.tolerance) + " at " + std::to_string(info.steps) + " steps";
+    return false;
+  }
+  out.floquet = floquet_exponents(out.transition, Bt.mean(), labels);
+  return true;
 }
 
 namespace {

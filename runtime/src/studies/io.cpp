@@ -23,7 +23,7 @@ json matrix_json(const Eigen::MatrixXd& M) {
 
 json floquet_json(const std::vector<response::FloquetExponent>& v) {
   json a = json::array();
-  for (const auto& e : v) a.push_back({{"real", e.real}, {"imag", e.imag}, {"dominant", e.dominant}, {"mode", e.mode}});
+  for (const auto& e : v) a.push_back({{"real", e.real}, {"imag", e.imag}, {"dominant", e.dominant}, {"mode", e.mode}, {"branch", e.branch}});
   return a;
 }
 
@@ -177,13 +177,25 @@ std::string response_csv(const std::vector<ResponseRow>& rows, int modes) {
 }
 
 std::string floquet_csv(const std::vector<ResponseRow>& rows) {
-  std::string s = "mu,aero,index,real,imag,mode,dominant\n";
+  std::string s = "mu,aero,index,real,imag,mode,dominant,branch\n";
   for (const auto& r : rows) {
     if (!r.converged) continue;
     for (std::size_t i = 0; i < r.floquet.size(); ++i) {
       const auto& e = r.floquet[i];
-      s += fmt::format("{:.3f},{},{},{},{},{},{}\n", r.mu, r.aero, i + 1, g(e.real), g(e.imag), e.mode, e.dominant);
+      s += fmt::format("{:.3f},{},{},{},{},{},{},{}\n", r.mu, r.aero, i + 1, g(e.real), g(e.imag), e.mode, e.dominant,
+                       e.branch);
     }
+  }
+  return s;
+}
+
+std::string stability_map_csv(const std::vector<StabilityMapRow>& rows) {
+  std::string s = "aero,linearization,mu,branch,real,imag,frequency,damping_ratio,mode,dominant,identified,mac\n";
+  for (const auto& r : rows) {
+    const auto& e = r.exponent;
+    const double f = std::hypot(e.real, e.imag);
+    s += fmt::format("{},{},{:.3f},{},{},{},{},{},{},{},{},{:.6f}\n", r.aero, r.linearization, r.mu, r.branch, g(e.real),
+                     g(e.imag), g(f), g(f > 0.0 ? -e.real / f : 0.0), e.mode, e.dominant, r.identified, r.mac);
   }
   return s;
 }
@@ -351,6 +363,12 @@ json summary_json(const std::string& case_file, const RunResult& r) {
   for (const auto& x : r.responses) rj.push_back(response_row_json(x));
   summary["studies"]["response"] = {
       {"converged", r.responses_converged()}, {"files", {"response.csv", "floquet.csv", "hub_history.csv"}}, {"points", rj}};
+  json stab = json::array();
+  for (const auto& x : r.responses)
+    for (const auto& st : x.stability)
+      if (!st.converged) stab.push_back({{"mu", x.mu}, {"aero", x.aero}, {"linearization", st.linearization}, {"failure", st.failure}});
+  summary["studies"]["stability_map"] = {{"converged", stability_converged(r.responses)}, {"files", {"stability_map.csv"}}};
+  if (!stab.empty()) summary["studies"]["stability_map"]["failures"] = stab;
   const HhcStudy& hhc = r.hhc;
   json hs = {{"converged", hhc.converged}, {"files", {"hhc.json"}}, {"mu", r.plan.hhc_mu}, {"aero", r.plan.hhc_aero()}};
   if (hhc.converged) {

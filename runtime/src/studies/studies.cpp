@@ -10,6 +10,9 @@
 #include <deque>
 #include <limits>
 #include <stdexcept>
+#include <utility>
+
+#include "hhc/response/branches.hpp"
 
 namespace hhc::studies {
 
@@ -47,7 +50,8 @@ bool RunResult::open_loop_converged() const {
   return std::all_of(open_loop.begin(), open_loop.end(), [](const OpenLoopStudy& s) { return s.converged; });
 }
 bool RunResult::converged() const {
-  return trims_converged() && responses_converged() && hhc.converged && open_loop_converged();
+  return trims_converged() && responses_converged() && stability_converged(responses) && hhc.converged &&
+         open_loop_converged();
 }
 
 TrimRow trim_row(const analysis::RotorAnalysis& rotor, analysis::TrimMethod method, double mu, const std::string& aero) {
@@ -114,8 +118,49 @@ ResponseRow response_row(const analysis::RotorAnalysis& rotor, const TrimRow& t)
     row.converged = false;
     row.stage = "trim check";
     row.failure = fmt::format("the response's loads miss the trim equations by {:.3e} C_W (> 1e-6)", row.trim_residual_max);
+    return row;
+  }
+  // The stability map's analyses: quasisteady one; unsteady both linearizations about this converged
+  // response (the response is not solved again).
+  if (rs.modal.model->options().aero == response::AeroModel::unsteady) {
+    for (const auto lin : {response::Linearization::frozen_H, response::Linearization::full}) {
+      const auto st = rotor.stability(rs, ro, lin);
+      row.stability.push_back({response::to_string(lin), st.converged, st.failure, st.structural});
+    }
+  } else {
+    row.stability.push_back({"none", true, "", row.floquet});
   }
   return row;
+}
+
+bool stability_converged(const std::vector<ResponseRow>& rows) {
+  for (const auto& r : rows)
+    for (const auto& s : r.stability)
+      if (!s.converged) return false;
+  return true;
+}
+
+std::vector<StabilityMapRow> stability_map(const std::vector<ResponseRow>& rows) {
+  // Series per (aero, linearization) in order of first appearance, each sorted by mu.
+  std::vector<std::pair<std::string, std::string>> keys;
+  for (const auto& r : rows)
+    for (const auto& s : r.stability)
+      if (std::find(keys.begin(), keys.end(), std::make_pair(r.aero, s.linearization)) == keys.end())
+        keys.emplace_back(r.aero, s.linearization);
+  std::vector<StabilityMapRow> out;
+  for (const auto& [aero, lin] : keys) {
+    std::vector<response::SweepStep> steps;
+    for (const auto& r : rows) {
+      if (r.aero != aero) continue;
+      for (const auto& s : r.stability)
+        if (s.linearization == lin) steps.push_back({r.mu, s.converged ? s.structural : std::vector<response::FloquetExponent>{}});
+    }
+    std::stable_sort(steps.begin(), steps.end(), [](const auto& a, const auto& b) { return a.parameter < b.parameter; });
+    const auto tracked = response::track_branches(steps);
+    for (const auto& step : tracked)
+      for (const auto& p : step) out.push_back({aero, lin, p.parameter, p.branch, p.identified, p.exponent, p.mac});
+  }
+  return out;
 }
 
 HhcStudy hhc_study(const analysis::RotorAnalysis& rotor, const TrimRow& t, const Progress& progress) {

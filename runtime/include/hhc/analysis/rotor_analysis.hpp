@@ -80,6 +80,15 @@ struct HoverSolution {
   std::vector<response::AugmentedExponent> structural, aerodynamic;
 };
 
+// The Floquet analysis of a converged response with one linearization (RotorAnalysis::stability).
+struct StabilitySolution {
+  bool converged = false;
+  std::string failure;
+  response::Linearization linearization = response::Linearization::frozen_H;
+  std::vector<response::FloquetExponent> structural;     // identified (branch, mode, shape)
+  std::vector<response::AugmentedExponent> aerodynamic;  // full linearization only
+};
+
 // Stations of the hub-load integration: those of the equations of motion (default, in exact
 // equilibrium with them) or the report's 16-point span rule of Eqn 5.45 (docs/hubloads.md).
 enum class HubQuadrature { eom, report16 };
@@ -126,6 +135,14 @@ class RotorAnalysis final : public response::ModelSource {
                             const response::ResponseOptions& options,
                             const response::FourierSeries* initial = nullptr,
                             response::Linearization linearization = response::Linearization::frozen_H) const;
+  // The Floquet exponents of a converged response with the given linearization, without solving the
+  // response again (docs/stability.md section 5): the solution's own when it was solved with that
+  // linearization or with quasisteady aerodynamics (both are the same analysis there), else the
+  // other linearization about the same response: full by response::augmented_floquet, frozen H by
+  // response::frozen_floquet. converged false (with `failure`) when s is not converged or the
+  // Floquet integration fails.
+  StabilitySolution stability(const ResponseSolution& s, const response::ResponseOptions& options,
+                              response::Linearization linearization) const;
   // Hub and root loads of a converged response (Chapter V).
   hubloads::HubLoads hub_loads(const ResponseSolution& s, HubQuadrature q = HubQuadrature::eom,
                                const hubloads::HubLoadOptions& options = {}) const;

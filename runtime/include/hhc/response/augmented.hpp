@@ -72,12 +72,14 @@ void augmented_apply(const AugmentedBlocks& b, const std::vector<StationAero>& a
                      Eigen::MatrixXd& Y);
 
 // Labels of the eigenvalues of a first-order system with state [dy; dy*; aerodynamic states]
-// (n_aero = 2 ns, 0 for the 2m-state systems) by participation factors p_ji = |W_ij V_ji|
-// (V right eigenvectors, W = V^-1): scale-free. The 2m eigenvalues with the largest structural
-// participation are structural; each mode receives exactly two of them (greedy assignment by
-// participation, so no two pairs carry the same mode), the others are aerodynamic and are
-// assigned to stations the same way. Fills mode/dominant/kind/station/participation of `out`
-// (one entry per eigenvalue, in the order of `eigenvalues`; real/imag are left as they are).
+// (n_aero = 2 ns, 0 for the 2m-state systems: quasisteady and frozen H) by participation factors
+// p_ji = |W_ij V_ji| (V right eigenvectors, W = V^-1): scale-free. The 2m eigenvalues with the
+// largest structural participation are structural (a conjugate pair both or neither); each vacuum
+// mode receives exactly one conjugate pair (or two real eigenvalues) by the optimal assignment of
+// largest total participation (branches.hpp: Hungarian method), so no two pairs carry the same
+// mode; the others are aerodynamic and are assigned to stations greedily by participation, two per
+// station. Fills mode/dominant/branch/shape/structural/station/participation of `out` (one entry
+// per eigenvalue, in the order of the columns of V; real/imag are left as they are).
 // not_structural (optional, one per eigenvalue): eigenvalues that may not be structural.
 void label_exponents(const Eigen::MatrixXcd& V, int m, int ns, const std::vector<std::string>& labels,
                      const std::vector<double>& station_x, std::vector<AugmentedExponent>& out,

@@ -29,7 +29,9 @@ struct HoverResult {
 
 // Controls: mu is ignored (hover); theta1s, theta1c and HHC must be zero for a constant-coefficient
 // problem (checked). The unsteady model's steady H is Q/2 (Eqn 4.64); its perturbation system uses
-// the frozen-H linearization like the forward-flight Floquet analysis.
+// the frozen-H linearization like the forward-flight Floquet analysis. The eigenvalues are
+// identified by participation (label_exponents: one conjugate pair per vacuum mode, unique branch
+// names); weights is unused since then (kept for the callers).
 HoverResult solve_hover(const BladeModel& model, const Controls& controls, const HoverOptions& options,
                         const std::vector<std::string>& labels, const std::vector<double>& weights);
 

@@ -53,8 +53,14 @@ struct ResponseOptions {
 struct FloquetExponent {
   double real = 0.0, imag = 0.0;  // per rev
   double multiplier_abs = 0.0, multiplier_arg = 0.0;
-  int mode = 0;                   // dominant generalized coordinate (1-based)
+  // Identification (branches.hpp, docs/stability.md section 5): the vacuum mode (1-based) this
+  // exponent is assigned to by participation (each mode receives one conjugate pair), its dominant
+  // motion, and the branch name unique within the analysis ("flap 2": the second flap mode).
+  int mode = 0;
   std::string dominant;           // flap | lag | torsion
+  std::string branch;
+  // Displacement part of the eigenvector (dy, one per mode; unit norm), for tracking by MAC.
+  Eigen::VectorXcd shape;
 };
 
 struct IterationRecord {
@@ -100,10 +106,30 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
                               const std::vector<double>& weights = {});
 
 // Floquet exponents of a transition matrix with branches resolved against the eigenvalues of the
-// averaged system Bbar (psi-mean of B) and labels from the eigenvectors.
+// averaged system Bbar (psi-mean of B: the imaginary part, ambiguous by integers, is put on the
+// branch of the averaged-system eigenvalue whose multiplier is closest) and identified by
+// participation (label_exponents with no aerodynamic states: one conjugate pair per vacuum mode).
+// weights: unused since the identification by participation (scale-free); kept for the callers.
 std::vector<FloquetExponent> floquet_exponents(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& Bbar,
                                                const std::vector<std::string>& labels,
                                                const std::vector<double>& weights = {});
+
+// The frozen-H Floquet analysis about a converged response (y; H per station for the unsteady
+// model, H_TS for the typical section; nullptr or empty otherwise), without solving the response
+// again: B(psi) tabulated at max(opt.tabulate, 4 NH + 1) azimuths, the monodromy by Magnus 4 to
+// opt.floquet_tolerance (floquet_integrator.hpp; as the harmonic-balance solver's Floquet pass),
+// floquet_exponents. Returns false with `failure` set when the Magnus estimate stays above the
+// tolerance.
+struct FrozenFloquet {
+  Eigen::MatrixXd transition;
+  std::vector<FloquetExponent> floquet;
+  int steps = 0;
+  double error_estimate = 0.0;
+  std::string failure;
+};
+bool frozen_floquet(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries* H,
+                    const FourierSeries* H_TS, const ResponseOptions& opt, const std::vector<std::string>& labels,
+                    FrozenFloquet& out);
 
 // Evaluate B(psi) and f(psi) of the linearization about the iterate y (for tests and hover).
 // H: per-station H (frozen-H linearization) or [H; Q_f] stacked (2 x stations rows) to apply the

@@ -23,6 +23,11 @@ std::string trim_csv(const std::vector<TrimRow>& rows);
 json response_row_json(const ResponseRow& r);
 std::string response_csv(const std::vector<ResponseRow>& rows, int modes);
 std::string floquet_csv(const std::vector<ResponseRow>& rows);
+// stability_map.csv: the tracked structural branches (studies::stability_map), one row per
+// (aero, linearization, mu, branch): real, imag (per rev), frequency |lambda| (per rev), damping
+// ratio -real/|lambda|, the vacuum mode and motion it is identified with at that mu, the
+// identification's name there, and the MAC with the branch's point at the previous mu.
+std::string stability_map_csv(const std::vector<StabilityMapRow>& rows);
 // hub_history.csv: aero, psi (deg), the six hub loads and the six root loads (over I_b) of the
 // converged responses at advance ratio mu (the HHC advance ratio in hhcsim run).
 std::string hub_history_csv(const std::vector<ResponseRow>& rows, double mu);

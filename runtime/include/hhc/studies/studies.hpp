@@ -72,6 +72,16 @@ struct TrimRow {
   response::FourierSeries y;  // full trim: the reported model's response at the trim (warm start)
 };
 
+// One stability analysis of a converged response for the stability map (docs/stability.md section
+// 5): linearization "none" (quasisteady: one analysis), "frozen-H" or "full" (unsteady: both about
+// the same converged response, analysis::RotorAnalysis::stability).
+struct StabilityAnalysis {
+  std::string linearization;
+  bool converged = false;
+  std::string failure;
+  std::vector<response::FloquetExponent> structural;  // identified: branch, mode, shape
+};
+
 struct ResponseRow {
   double mu = 0.0;
   std::string aero;
@@ -85,9 +95,25 @@ struct ResponseRow {
   // The sampled hub-load history (hubloads::HubLoads::psi, hub_history, root_history; over I_b).
   std::vector<double> psi;
   std::array<std::vector<double>, 6> hub_history, root_history;
+  std::vector<StabilityAnalysis> stability;  // converged rows: quasisteady one, unsteady two
 };
 // Largest real part among the exponents dominated by generalized coordinate `mode` (1-based; 0: all).
 double max_real(const ResponseRow& r, int mode);
+
+// The stability map (a post-pass over the response rows): per (aero, linearization), the
+// structural branches tracked over mu by continuation (response::track_branches), one row per
+// (aero, linearization, mu, branch). Rows of responses that did not converge are absent.
+struct StabilityMapRow {
+  std::string aero, linearization;
+  double mu = 0.0;
+  std::string branch;                 // tracked name (the identification's at the first mu)
+  std::string identified;             // the identification's name at this mu
+  response::FloquetExponent exponent; // the branch's representative (imag >= 0)
+  double mac = 1.0;                   // MAC with the branch's point at the previous mu
+};
+std::vector<StabilityMapRow> stability_map(const std::vector<ResponseRow>& rows);
+// Every stability analysis of the converged response rows converged.
+bool stability_converged(const std::vector<ResponseRow>& rows);
 
 // A response that did not converge inside an HHC study: the command and the residual history.
 struct HhcFailure {
