@@ -84,7 +84,8 @@ foreach(s "| aero_unsteady |" "| aero_unsteady_ordered_report |" "| aero_unstead
           "| full trim, mu = 0.3, quasisteady |" "| full trim, mu = 0.3, unsteady |" "| case setup"
           "| quasisteady | increments |" "| quasisteady | exact |" "| unsteady | increments |" "| unsteady | exact |"
           "total: exact / increments" "`hhc-derive --out" "`hhcsim run cases/soft_inplane.toml"
-          "## Studies on several cores" "| soft_inplane | quick | 5.6 s | 4.91 s | 1.14x |")
+          "## Studies on several cores" "| soft_inplane | quick | 5.6 s | 4.91 s | 1.14x |"
+          "| soft_inplane | default | 57.8 s | 30.9 s | 1.87x |" "| every case, default plan (sum of 1) |")
   string(FIND "${text}" "${s}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "performance.md: missing '${s}'")
