@@ -35,7 +35,8 @@ const Fixture& fixture() {
 }
 
 void response_floquet(benchmark::State& state, response::JacobianMode mode, int tabulate,
-                      response::Linearization lin = response::Linearization::frozen_H, int gauss_per_element = 8) {
+                      response::Linearization lin = response::Linearization::frozen_H, int gauss_per_element = 8,
+                      response::ResponseOptions::AugmentedIntegrator integ = response::ResponseOptions::AugmentedIntegrator::structured) {
   const auto& f = fixture();
   response::ModelOptions mo;
   mo.aero = response::AeroModel::unsteady;
@@ -45,10 +46,12 @@ void response_floquet(benchmark::State& state, response::JacobianMode mode, int 
   response::ResponseOptions ro;
   ro.jacobian = mode;
   ro.tabulate = tabulate;
+  ro.augmented_integrator = integ;
   const bool full = lin == response::Linearization::full;
   ro.floquet = !full;  // full: the augmented Floquet analysis replaces the frozen-H one
   const auto& labels = mm.labels;
-  int iterations = 0;
+  int iterations = 0, fl_steps = 0;
+  long fl_rhs = 0;
   for (auto _ : state) {
     auto r = response::solve_periodic(model, f.ctl(), ro, labels);
     if (!r.converged) state.SkipWithError("response did not converge");
@@ -59,10 +62,13 @@ void response_floquet(benchmark::State& state, response::JacobianMode mode, int 
       if (!response::augmented_floquet(model, f.ctl(), r.y, r.H, ro, rtol, labels, af))
         state.SkipWithError("augmented Floquet failed");
       benchmark::DoNotOptimize(af.structural.data());
+      fl_steps = af.steps;
+      fl_rhs = af.rhs_evaluations;
     }
     benchmark::DoNotOptimize(r.floquet.data());
   }
   state.counters["qlin_iterations"] = iterations;
+  if (full) state.counters["floquet_steps"] = fl_steps, state.counters["floquet_rhs"] = static_cast<double>(fl_rhs);
   state.counters["states"] = 2 * model.modes() + (lin == response::Linearization::full ? 2 * static_cast<int>(model.stations().size()) : 0);
 }
 
@@ -73,6 +79,12 @@ void BM_ResponseFloquet_Analytic(benchmark::State& s) { response_floquet(s, resp
 void BM_ResponseFloquet_Full(benchmark::State& s) {
   response_floquet(s, response::JacobianMode::analytic, 65, response::Linearization::full);
 }
+void BM_ResponseFloquet_Full_Integrator(benchmark::State& s) {
+  response_floquet(s, response::JacobianMode::analytic, 65, response::Linearization::full, 8,
+                   static_cast<response::ResponseOptions::AugmentedIntegrator>(s.range(0)));
+}
+// Arg 0: the structured (Lawson) integrator, the default; 1: CVODE Adams, the reference.
+BENCHMARK(BM_ResponseFloquet_Full_Integrator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 // Growth with stations: 5 elements x {4, 8, 12} Gauss points = 20, 40, 60 stations (52, 92, 132 states).
 void BM_ResponseFloquet_Full_GaussPerElement(benchmark::State& s) {
   response_floquet(s, response::JacobianMode::analytic, 65, response::Linearization::full, static_cast<int>(s.range(0)));

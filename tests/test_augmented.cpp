@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <iostream>
 #include <set>
 
 #include "hhc/constants.hpp"
@@ -194,6 +195,9 @@ TEST(Augmented, FloquetHoverLimit) {
   ro.floquet = false;
   ro.rtol_start = 1e-9;
   ro.tolerance = 1e-11;
+  // Tight as the response: the structured integrator's bound 1e-10 (default 1e-7) resolves the
+  // multipliers down to ~1e-6 |Phi|, so most aerodynamic exponents are compared.
+  ro.augmented_tolerance = 1e-10;
   const auto p = solve_periodic(model, f.c, ro, f.s.labels);
   ASSERT_TRUE(p.converged);
   AugmentedFloquet r;
@@ -215,4 +219,54 @@ TEST(Augmented, FloquetHoverLimit) {
     EXPECT_LT(best, 1e-5) << "aerodynamic exponent " << g.real << " station " << g.station;
   }
   EXPECT_GT(resolved, 40);
+}
+
+// The structured integrator of the full linearization's transition matrix (Lawson RK4 with the
+// constant blocks exact, Richardson-controlled at augmented_tolerance 1e-7) against CVODE Adams at
+// relative tolerance 1e-11 (the reference, ~1e-10 on the transition matrix over one period), in
+// forward flight: issue 15 item 3 asks 1e-7 per rev on the exponents. Structural exponents are
+// matched to the nearest reference exponent in the complex plane; resolved aerodynamic exponents
+// too (those with |multiplier| well above both integrations' resolution).
+TEST(Augmented, StructuredFloquetMatchesTightCvode) {
+  for (const auto& [file, mu] : {std::pair<std::string, double>{kSoft, 0.1}, {kSoft, 0.3},
+                                 {std::string(HHC_SOURCE_DIR) + "/cases/hingeless_offset5.toml", 0.3}}) {
+    SCOPED_TRACE(file + " mu " + std::to_string(mu));
+    const test_util::Setup s = test_util::setup_from_file(file, 8 * kDeg);
+    Controls c;
+    c.mu = mu, c.theta0 = 8 * kDeg, c.theta1s = -4 * kDeg, c.theta1c = 1 * kDeg, c.lambda = 0.02;
+    const auto mm = s.rotor->model(c.theta0, ModelOptions{});
+    const BladeModel& model = *mm.model;
+    ResponseOptions ro;
+    ro.floquet = false;
+    const auto p = solve_periodic(model, c, ro, s.labels);
+    ASSERT_TRUE(p.converged);
+    AugmentedFloquet fast, ref;
+    ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, ro, next_rtol(p, ro), s.labels, fast)) << fast.failure;
+    EXPECT_LE(fast.error_estimate, ro.augmented_tolerance);
+    ResponseOptions rc = ro;
+    rc.augmented_integrator = ResponseOptions::AugmentedIntegrator::cvode;
+    rc.rtol_min = 1e-11;
+    ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rc, 1e-11, s.labels, ref)) << ref.failure;
+    ASSERT_EQ(fast.structural.size(), ref.structural.size());
+    double worst = 0.0;
+    for (const auto& e : ref.structural) {
+      double best = 1e9;
+      for (const auto& g : fast.structural) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
+      worst = std::max(worst, best);
+      EXPECT_LT(best, 1e-7) << "structural exponent " << e.real << " " << e.imag << " (" << e.dominant << ")";
+    }
+    int compared = 0;
+    double worst_aero = 0.0;
+    for (const auto& g : fast.aerodynamic) {
+      if (!g.resolved || g.multiplier_abs < 1e-2) continue;
+      ++compared;
+      double best = 1e9;
+      for (const auto& e : ref.aerodynamic) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
+      worst_aero = std::max(worst_aero, best);
+      EXPECT_LT(best, 1e-6) << "aerodynamic exponent " << g.real << " station " << g.station;
+    }
+    EXPECT_GT(compared, 10);
+    std::cout << "  structured vs CVODE 1e-11: structural " << worst << ", aerodynamic (" << compared << ") "
+              << worst_aero << " per rev; " << fast.steps << " steps, estimate " << fast.error_estimate << "\n";
+  }
 }

@@ -1,6 +1,9 @@
 #include "hhc/response/augmented.hpp"
 
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include "hhc/response/branches.hpp"
+#include "hhc/response/floquet_integrator.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -81,8 +84,8 @@ Eigen::MatrixXd augmented_matrix(const AugmentedBlocks& b, const std::vector<Sta
   return A;
 }
 
-void augmented_apply(const AugmentedBlocks& b, const std::vector<StationAero>& aero, const Eigen::MatrixXd& X,
-                     Eigen::MatrixXd& Y) {
+void augmented_apply_coupling(const AugmentedBlocks& b, const std::vector<StationAero>& aero, const Eigen::MatrixXd& X,
+                              Eigen::MatrixXd& Y) {
   const int m = static_cast<int>(b.Kq.rows()), ns = static_cast<int>(aero.size());
   const Eigen::Index c = X.cols();
   Y.resize(X.rows(), c);
@@ -96,10 +99,21 @@ void augmented_apply(const AugmentedBlocks& b, const std::vector<StationAero>& a
   dQ.noalias() += b.Qydd * ydd;
   Y.middleRows(m, m) = ydd;
   for (int s = 0; s < ns; ++s) {
+    const int r1 = 2 * m + 2 * s, r2 = r1 + 1;
+    Y.row(r1).setZero();
+    Y.row(r2) = dQ.row(s);
+  }
+}
+
+void augmented_apply(const AugmentedBlocks& b, const std::vector<StationAero>& aero, const Eigen::MatrixXd& X,
+                     Eigen::MatrixXd& Y) {
+  augmented_apply_coupling(b, aero, X, Y);
+  const int m = static_cast<int>(b.Kq.rows()), ns = static_cast<int>(aero.size());
+  for (int s = 0; s < ns; ++s) {
     const auto& a = aero[static_cast<std::size_t>(s)];
     const int r1 = 2 * m + 2 * s, r2 = r1 + 1;
     Y.row(r1) = X.row(r2);
-    Y.row(r2) = a.a21 * X.row(r1) + a.a22 * X.row(r2) + dQ.row(s);
+    Y.row(r2) += a.a21 * X.row(r1) + a.a22 * X.row(r2);
   }
 }
 
@@ -262,11 +276,11 @@ AugmentedHover solve_hover_full(const BladeModel& model, const Controls& control
 namespace {
 
 struct FloquetData {
-  const BladeModel* model;
-  const Controls* controls;
-  const FourierSeries* y;
-  const FourierSeries* H;
-  const ResponseOptions* opt;
+  const BladeModel* model = nullptr;
+  const Controls* controls = nullptr;
+  const FourierSeries* y = nullptr;
+  const FourierSeries* H = nullptr;
+  const ResponseOptions* opt = nullptr;
   std::vector<StationAero> aero;
   int n = 0;
   long evals = 0, rhs = 0;
@@ -275,6 +289,7 @@ struct FloquetData {
   std::vector<AugmentedBlocks> table;
   AugmentedBlocks cur;
   Eigen::MatrixXd X, Y;
+  double cur_psi = std::numeric_limits<double>::quiet_NaN();  // azimuth of `cur` (table only)
 
   void blocks_at(double psi, AugmentedBlocks& b) {
     Eigen::VectorXd a, ad, add, h;
@@ -313,16 +328,41 @@ struct FloquetData {
       }
     }
   }
+  // The table packed column by column (entry h = one column of all block entries) so that an
+  // evaluation is one matrix-vector product.
+  Eigen::MatrixXd packed;
+  Eigen::VectorXd trig, packed_at;
+  void pack_table() {
+    const AugmentedBlocks& b = table[0];
+    const Eigen::Index len = b.Kq.size() + b.P.size() + b.Gq.size() + b.Qydd.size();
+    packed.resize(len, static_cast<Eigen::Index>(table.size()));
+    for (std::size_t j = 0; j < table.size(); ++j) {
+      const AugmentedBlocks& t = table[j];
+      auto col = packed.col(static_cast<Eigen::Index>(j));
+      Eigen::Index o = 0;
+      for (const Eigen::MatrixXd* M : {&t.Kq, &t.P, &t.Gq, &t.Qydd}) {
+        col.segment(o, M->size()) = Eigen::Map<const Eigen::VectorXd>(M->data(), M->size());
+        o += M->size();
+      }
+    }
+    cur = table[0];
+  }
   void at(double psi) {
     if (table_n == 0) {
       blocks_at(psi, cur);
       return;
     }
-    cur = table[0];
+    if (psi == cur_psi) return;  // the same azimuth again (the structured integrator's stages)
+    cur_psi = psi;
     const int nh = (table_n - 1) / 2;
-    for (int h = 1; h <= nh; ++h) {
-      axpy(cur, table[static_cast<std::size_t>(2 * h - 1)], std::cos(h * psi));
-      axpy(cur, table[static_cast<std::size_t>(2 * h)], std::sin(h * psi));
+    trig.resize(2 * nh + 1);
+    trig(0) = 1.0;
+    for (int h = 1; h <= nh; ++h) trig(2 * h - 1) = std::cos(h * psi), trig(2 * h) = std::sin(h * psi);
+    packed_at.noalias() = packed * trig;
+    Eigen::Index o = 0;
+    for (Eigen::MatrixXd* M : {&cur.Kq, &cur.P, &cur.Gq, &cur.Qydd}) {
+      Eigen::Map<Eigen::VectorXd>(M->data(), M->size()) = packed_at.segment(o, M->size());
+      o += M->size();
     }
   }
 };
@@ -349,30 +389,101 @@ bool augmented_floquet(const BladeModel& model, const Controls& c, const Fourier
                        AugmentedFloquet& out) {
   const auto t_start = std::chrono::steady_clock::now();
   const int m = model.modes(), ns = static_cast<int>(model.stations().size()), n = 2 * m + 2 * ns;
-  FloquetData d{&model, &c, &y, &H, &opt, station_aero(model), n, 0, 0, 0, {}, {}, {}, {}};
-  if (opt.tabulate > 0) d.build_table(opt.tabulate | 1);
-  SUNContext ctx = nullptr;
-  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
-  N_Vector Z = N_VNew_Serial(static_cast<sunindextype>(n) * n, ctx);
-  Eigen::Map<Eigen::MatrixXd>(N_VGetArrayPointer(Z), n, n).setIdentity();
-  void* cv = CVodeCreate(CV_ADAMS, ctx);
-  SUNNonlinearSolver nls = SUNNonlinSol_FixedPoint(Z, 0, ctx);
-  CVodeInit(cv, floquet_rhs, 0.0, Z);
-  CVodeSetUserData(cv, &d);
-  CVodeSetNonlinearSolver(cv, nls);
-  CVodeSetMaxNumSteps(cv, 200000);
-  const double tol = std::max(opt.rtol_min, rtol);
-  CVodeSStolerances(cv, tol, tol * 1e-3);
-  CVodeSetStopTime(cv, 2 * M_PI);
-  sunrealtype t = 0;
-  const int flag = CVode(cv, 2 * M_PI, Z, &t, CV_NORMAL);
-  bool ok = flag >= 0;
-  if (!ok) out.failure = "CVODE failed (flag " + std::to_string(flag) + ") in the augmented transition matrix";
-  else out.transition = Eigen::Map<Eigen::MatrixXd>(N_VGetArrayPointer(Z), n, n);
-  CVodeFree(&cv);
-  SUNNonlinSolFree(nls);
-  N_VDestroy(Z);
-  SUNContext_Free(&ctx);
+  FloquetData d;
+  d.model = &model, d.controls = &c, d.y = &y, d.H = &H, d.opt = &opt;
+  d.aero = station_aero(model);
+  d.n = n;
+  if (opt.tabulate > 0) d.build_table(opt.tabulate | 1), d.pack_table();
+  double tol = std::max(opt.rtol_min, rtol);
+  bool ok = true;
+  if (opt.augmented_integrator == ResponseOptions::AugmentedIntegrator::structured) {
+    // Lawson RK4 with the constant 2 x 2 blocks of 4.21 exact: exp([0 1; A21 A22] tau) per station,
+    // for the one fraction tau = h/2 the scheme uses (cached).
+    tol = opt.augmented_tolerance;
+    double tau_cached = std::numeric_limits<double>::quiet_NaN();
+    std::vector<Eigen::Matrix2d> E(static_cast<std::size_t>(ns));
+    SplitPeriodicSystem S;
+    S.n = n;
+    // A0's structural block: the psi-average [0 I; mean Kq] (the tabulated mean; or the 16-point average).
+    Eigen::MatrixXd As = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+    As.topRightCorner(m, m).setIdentity();
+    {
+      Eigen::MatrixXd Km = Eigen::MatrixXd::Zero(m, 2 * m);
+      if (d.table_n > 0) Km = d.table[0].Kq;
+      else {
+        AugmentedBlocks bb;
+        for (int j = 0; j < 16; ++j) d.blocks_at(2 * M_PI * j / 16, bb), Km += bb.Kq / 16.0;
+      }
+      As.bottomRows(m) = Km;
+    }
+    Eigen::MatrixXd Es, top;
+    S.apply_N = [&](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) {
+      d.at(psi);
+      ++d.rhs;
+      augmented_apply_coupling(d.cur, d.aero, X, Y);
+      Y.topRows(2 * m).noalias() -= As * X.topRows(2 * m);
+    };
+    S.apply_exp_A0 = [&](double tau, Eigen::MatrixXd& X) {
+      if (tau != tau_cached) {
+        for (int s = 0; s < ns; ++s) {
+          const auto& a = d.aero[static_cast<std::size_t>(s)];
+          Eigen::Matrix2d A0;
+          A0 << 0.0, 1.0, a.a21, a.a22;
+          E[static_cast<std::size_t>(s)] = (A0 * tau).exp();
+        }
+        Es = (As * tau).exp();
+        tau_cached = tau;
+      }
+      top = X.topRows(2 * m);
+      X.topRows(2 * m).noalias() = Es * top;
+      for (int s = 0; s < ns; ++s) {
+        const Eigen::Matrix2d& e = E[static_cast<std::size_t>(s)];
+        const Eigen::Index r1 = 2 * m + 2 * s;
+        for (Eigen::Index j = 0; j < X.cols(); ++j) {
+          const double x1 = X(r1, j), x2 = X(r1 + 1, j);
+          X(r1, j) = e(0, 0) * x1 + e(0, 1) * x2;
+          X(r1 + 1, j) = e(1, 0) * x1 + e(1, 1) * x2;
+        }
+      }
+    };
+    MonodromyOptions mo;
+    mo.tolerance = tol;
+    MonodromyInfo info;
+    out.transition = monodromy_lawson4(S, mo, &info);
+    out.steps = info.steps;
+    out.error_estimate = info.error_estimate;
+    for (Eigen::Index i = 0; i < out.transition.size(); ++i)
+      if (!std::isfinite(out.transition.data()[i])) ok = false;
+    if (!ok) out.failure = "the structured integration of the augmented transition matrix is not finite";
+    else if (!info.converged) {
+      ok = false;
+      out.failure = "the structured integration of the augmented transition matrix did not reach its error bound (" +
+                    std::to_string(info.error_estimate) + " > " + std::to_string(tol) + " at " +
+                    std::to_string(info.steps) + " steps)";
+    }
+  } else {
+    SUNContext ctx = nullptr;
+    if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+    N_Vector Z = N_VNew_Serial(static_cast<sunindextype>(n) * n, ctx);
+    Eigen::Map<Eigen::MatrixXd>(N_VGetArrayPointer(Z), n, n).setIdentity();
+    void* cv = CVodeCreate(CV_ADAMS, ctx);
+    SUNNonlinearSolver nls = SUNNonlinSol_FixedPoint(Z, 0, ctx);
+    CVodeInit(cv, floquet_rhs, 0.0, Z);
+    CVodeSetUserData(cv, &d);
+    CVodeSetNonlinearSolver(cv, nls);
+    CVodeSetMaxNumSteps(cv, 200000);
+    CVodeSStolerances(cv, tol, tol * 1e-3);
+    CVodeSetStopTime(cv, 2 * M_PI);
+    sunrealtype t = 0;
+    const int flag = CVode(cv, 2 * M_PI, Z, &t, CV_NORMAL);
+    ok = flag >= 0;
+    if (!ok) out.failure = "CVODE failed (flag " + std::to_string(flag) + ") in the augmented transition matrix";
+    else out.transition = Eigen::Map<Eigen::MatrixXd>(N_VGetArrayPointer(Z), n, n);
+    CVodeFree(&cv);
+    SUNNonlinSolFree(nls);
+    N_VDestroy(Z);
+    SUNContext_Free(&ctx);
+  }
   out.model_evaluations = d.evals;
   out.rhs_evaluations = d.rhs;
   if (!ok) return false;
@@ -392,7 +503,11 @@ bool augmented_floquet(const BladeModel& model, const Controls& c, const Fourier
   // A multiplier is known to (integration tolerance) x ||Phi|| absolutely: resolved (relative
   // error below ~1e-4, exponent error below ~2e-5 per rev) only above 1e4 times that. The fast
   // aerodynamic roots of the outer stations (~ -0.3 k per rev, k up to 36: multipliers ~1e-30) are not.
-  const double resolve_floor = 1e4 * std::max(tol, 1e3 * std::numeric_limits<double>::epsilon()) *
+  // The structured integrator measures its error (the Richardson estimate, <= its tolerance); CVODE's
+  // is taken as its tolerance.
+  const bool structured = opt.augmented_integrator == ResponseOptions::AugmentedIntegrator::structured;
+  const double err = structured ? out.error_estimate : tol;
+  const double resolve_floor = 1e4 * std::max(err, 1e3 * std::numeric_limits<double>::epsilon()) *
                        out.transition.cwiseAbs().rowwise().sum().maxCoeff();
   std::vector<bool> unresolved(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) unresolved[static_cast<std::size_t>(j)] = std::abs(L(j)) < resolve_floor;

@@ -63,21 +63,54 @@ Eigen::MatrixXd magnus_pass(const std::function<void(double, Eigen::MatrixXd&)>&
   return Phi;
 }
 
-}  // namespace
+// N uniform Lawson-RK4 steps over the period (E(tau) = exp(A0 tau)):
+//   K1 = N(t) Z,                       Z2 = E(h/2) (Z + h/2 K1),   K2 = N(t + h/2) Z2,
+//   Z3 = E(h/2) Z + h/2 K2,             K3 = N(t + h/2) Z3,
+//   Z4 = E(h) Z + h E(h/2) K3,          K4 = N(t + h) Z4,
+//   Z <- E(h) Z + h/6 (E(h) K1 + 2 E(h/2) (K2 + K3) + K4).
+Eigen::MatrixXd lawson_pass(const SplitPeriodicSystem& S, double T, int N, long& evals) {
+  const int n = S.n;
+  const double h = T / N;
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Identity(n, n), K1(n, n), K2(n, n), K3(n, n), K4(n, n), W(n, n), EZh(n, n),
+                  EZ2(n, n);
+  for (int s = 0; s < N; ++s) {
+    const double t = s * h;
+    S.apply_N(t, Z, K1);
+    EZ2 = Z;
+    S.apply_exp_A0(0.5 * h, EZ2);  // E(h/2) Z
+    W = Z + (0.5 * h) * K1;
+    S.apply_exp_A0(0.5 * h, W);
+    S.apply_N(t + 0.5 * h, W, K2);
+    W = EZ2 + (0.5 * h) * K2;
+    S.apply_N(t + 0.5 * h, W, K3);
+    EZh = EZ2;
+    S.apply_exp_A0(0.5 * h, EZh);  // E(h) Z
+    W = K3;
+    S.apply_exp_A0(0.5 * h, W);
+    W = EZh + h * W;
+    S.apply_N(t + h, W, K4);
+    evals += 4;
+    // Z <- E(h) Z + h/6 (E(h) K1 + 2 E(h/2) (K2 + K3) + K4), with E(h) = E(h/2) E(h/2).
+    K1 *= (h / 6.0);
+    S.apply_exp_A0(0.5 * h, K1);
+    K1 += (h / 3.0) * (K2 + K3);
+    S.apply_exp_A0(0.5 * h, K1);
+    Z = EZh + K1 + (h / 6.0) * K4;
+  }
+  return Z;
+}
 
-Eigen::MatrixXd monodromy_magnus4(const std::function<void(double, Eigen::MatrixXd&)>& A, int n,
-                                  const MonodromyOptions& o, MonodromyInfo* info) {
-  if (n < 1) throw std::invalid_argument("monodromy_magnus4: n must be positive");
-  MonodromyInfo inf;
+// Accepted pair (N, 2N) by the Richardson estimate of a method of global order 4.
+template <class Pass>
+Eigen::MatrixXd richardson_order4(const Pass& pass, const MonodromyOptions& o, MonodromyInfo& inf) {
   int N = std::max(1, o.initial_steps);
   Eigen::MatrixXd result;
   for (;;) {
-    const Eigen::MatrixXd coarse = magnus_pass(A, n, o.period, N, inf.evaluations);
-    const Eigen::MatrixXd fine = magnus_pass(A, n, o.period, 2 * N, inf.evaluations);
+    const Eigen::MatrixXd coarse = pass(N);
+    const Eigen::MatrixXd fine = pass(2 * N);
     inf.steps = 2 * N;
-    // Magnus 4 is symmetric: its global error is c h^4 + O(h^6), so Phi_2N's error is about
-    // (Phi_2N - Phi_N) / 15, and the extrapolation Phi_2N + (Phi_2N - Phi_N) / 15 is of order 6: the
-    // estimate bounds the returned matrix's error from above.
+    // Global error c h^4 + O(h^5): Phi_2N's error is about (Phi_2N - Phi_N) / 15, and the
+    // extrapolation Phi_2N + (Phi_2N - Phi_N) / 15 cancels the h^4 term.
     inf.error_estimate = max_abs(fine - coarse) / 15.0 / std::max(max_abs(fine), 1e-300);
     result = fine + (fine - coarse) / 15.0;
     if (!std::isfinite(inf.error_estimate)) break;
@@ -91,6 +124,49 @@ Eigen::MatrixXd monodromy_magnus4(const std::function<void(double, Eigen::Matrix
     if (2 * next > o.max_steps) break;
     N = static_cast<int>(next);
   }
+  return result;
+}
+
+}  // namespace
+
+Eigen::MatrixXd monodromy_lawson4(const SplitPeriodicSystem& S, const MonodromyOptions& o, MonodromyInfo* info) {
+  if (S.n < 1 || !S.apply_N || !S.apply_exp_A0) throw std::invalid_argument("monodromy_lawson4: incomplete system");
+  MonodromyInfo inf;
+  // Passes with N, 2N, 4N, ... steps (each new level one more pass). Lawson RK4's global error is
+  // c4 h^4 + c5 h^5 + ...: the first extrapolation R(N) = P(2N) + (P(2N) - P(N)) / 15 is of order 5,
+  // the second R(2N) + (R(2N) - R(N)) / 31 of order 6; |R(2N) - R(N)| / 31 estimates R(2N)'s error and
+  // so bounds the returned second extrapolation's from above.
+  int N = std::max(1, o.initial_steps);
+  Eigen::MatrixXd p0 = lawson_pass(S, o.period, N, inf.evaluations);
+  Eigen::MatrixXd p1 = lawson_pass(S, o.period, 2 * N, inf.evaluations);
+  Eigen::MatrixXd r0 = p1 + (p1 - p0) / 15.0, result;
+  for (;;) {
+    if (8 * N > o.max_steps) break;
+    const Eigen::MatrixXd p2 = lawson_pass(S, o.period, 4 * N, inf.evaluations);
+    const Eigen::MatrixXd r1 = p2 + (p2 - p1) / 15.0;
+    inf.steps = 4 * N;
+    inf.error_estimate = max_abs(r1 - r0) / 31.0 / std::max(max_abs(r1), 1e-300);
+    result = r1 + (r1 - r0) / 31.0;
+    if (!std::isfinite(inf.error_estimate)) break;
+    if (inf.error_estimate <= o.tolerance) {
+      inf.converged = true;
+      break;
+    }
+    N *= 2;
+    p1 = p2;
+    r0 = r1;
+  }
+  if (info) *info = inf;
+  return result;
+}
+
+Eigen::MatrixXd monodromy_magnus4(const std::function<void(double, Eigen::MatrixXd&)>& A, int n,
+                                  const MonodromyOptions& o, MonodromyInfo* info) {
+  if (n < 1) throw std::invalid_argument("monodromy_magnus4: n must be positive");
+  MonodromyInfo inf;
+  // Magnus 4 is symmetric (error c h^4 + O(h^6)): the extrapolation is of order 6.
+  Eigen::MatrixXd result =
+      richardson_order4([&](int N) { return magnus_pass(A, n, o.period, N, inf.evaluations); }, o, inf);
   if (info) *info = inf;
   return result;
 }

@@ -70,6 +70,10 @@ Eigen::MatrixXd augmented_matrix(const AugmentedBlocks& b, const std::vector<Sta
 // instead of c n^2.
 void augmented_apply(const AugmentedBlocks& b, const std::vector<StationAero>& aero, const Eigen::MatrixXd& X,
                      Eigen::MatrixXd& Y);
+// The same without the constant aerodynamic blocks [0 1; A21 A22] of 4.21 (the A0 of
+// SplitPeriodicSystem, floquet_integrator.hpp): Y = (A - A0) X.
+void augmented_apply_coupling(const AugmentedBlocks& b, const std::vector<StationAero>& aero, const Eigen::MatrixXd& X,
+                              Eigen::MatrixXd& Y);
 
 // Labels of the eigenvalues of a first-order system with state [dy; dy*; aerodynamic states]
 // (n_aero = 2 ns, 0 for the 2m-state systems: quasisteady and frozen H) by participation factors
@@ -99,18 +103,24 @@ AugmentedHover solve_hover_full(const BladeModel& model, const Controls& control
                                 const std::vector<std::string>& labels);
 
 // Floquet analysis with the full linearization about a converged periodic response (y, H Fourier
-// series, H per station), structured: the transition matrix of the 2m + 2ns states by CVODE (Adams)
-// with the right-hand side applied blockwise (augmented_apply) from a trigonometric table of the
-// blocks (opt.tabulate azimuths, 0: the model at every step). Returns false with `failure` set
-// when the integration fails.
+// series, H per station), structured: the transition matrix of the 2m + 2ns states from a
+// trigonometric table of the blocks (opt.tabulate azimuths, 0: the model at every step), by
+// opt.augmented_integrator: `structured` (default) Lawson RK4 with A0 = the constant 2 x 2 blocks of
+// 4.21 and the psi-averaged structural block [0 I; mean Kq] exact and N(psi) = A(psi) - A0 applied
+// blockwise (augmented_apply_coupling), error-controlled by Richardson extrapolation
+// (floquet_integrator.hpp, opt.augmented_tolerance); `cvode` CVODE Adams with the right-hand side
+// augmented_apply at the tolerance rtol (the reference). Returns false with `failure` set when the
+// integration fails or does not reach its error bound.
 struct AugmentedFloquet {
   Eigen::MatrixXd transition;                  // n x n
   std::vector<AugmentedExponent> structural, aerodynamic;
   long model_evaluations = 0, rhs_evaluations = 0;
+  int steps = 0;                  // structured integrator: steps of the accepted (finer) pass
+  double error_estimate = 0.0;    // structured integrator: its Richardson estimate (relative)
   double time_s = 0.0;
   std::string failure;
 };
-// rtol: CVODE relative tolerance (the last one of the quasilinearization; absolute 1e-3 rtol).
+// rtol: CVODE relative tolerance (integrator cvode: the last one of the quasilinearization; absolute 1e-3 rtol).
 bool augmented_floquet(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
                        const ResponseOptions& opt, double rtol, const std::vector<std::string>& labels,
                        AugmentedFloquet& out);

@@ -58,4 +58,25 @@ Eigen::MatrixXd monodromy_magnus4(const std::function<void(double, Eigen::Matrix
 Eigen::MatrixXd monodromy_magnus4(const PeriodicMatrix& A, const MonodromyOptions& options = {},
                                   MonodromyInfo* info = nullptr);
 
+// A linear periodic system split as x' = (A0 + N(psi)) x: A0 constant, stiff, with an exponential the
+// caller applies exactly (e.g. block diagonal), N(psi) the rest, applied as a product (never formed).
+// Used for the full linearization's aerodynamic states (augmented.hpp), whose 2 x 2 blocks of Eqn
+// 4.21 are constant and whose outer-station roots (down to about -11 per rad) make explicit or
+// Adams integrators step-size bound.
+struct SplitPeriodicSystem {
+  int n = 0;
+  // Y = N(psi) X (X, Y: n x c).
+  std::function<void(double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y)> apply_N;
+  // X <- exp(A0 tau) X, for the step fractions tau the method uses (tau in [0, h]).
+  std::function<void(double tau, Eigen::MatrixXd& X)> apply_exp_A0;
+};
+
+// Phi(period) of the split system by Lawson's integrating-factor method on the classical
+// fourth-order Runge-Kutta scheme (v = exp(-A0 psi) x integrated by RK4, so A0 is exact and only N
+// limits the step), N and 2N uniform steps with the same Richardson estimate and step-count rule
+// as monodromy_magnus4 (error c h^4 + O(h^5): the extrapolation is of order 5). Cost per step: four
+// products N X on the n x n matrix and the exponentials of A0 (docs/response.md).
+Eigen::MatrixXd monodromy_lawson4(const SplitPeriodicSystem& system, const MonodromyOptions& options = {},
+                                  MonodromyInfo* info = nullptr);
+
 }  // namespace hhc::response

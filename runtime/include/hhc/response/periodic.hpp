@@ -47,6 +47,14 @@ struct ResponseOptions {
   // relative to its largest entry, for the Floquet exponents.
   int collocation = 0;
   double floquet_tolerance = 1e-8;
+  // Transition matrix of the full linearization (augmented.hpp): structured = Lawson RK4 with the
+  // constant part exact (the aerodynamic states' 2 x 2 blocks of 4.21 and the psi-averaged
+  // structural block; floquet_integrator.hpp), accepted when the Richardson estimate of its
+  // extrapolated monodromy is below augmented_tolerance (relative to the largest entry); cvode =
+  // CVODE Adams on the same right-hand side at the quasilinearization's last tolerance, kept as the
+  // reference (docs/response.md).
+  enum class AugmentedIntegrator { structured, cvode } augmented_integrator = AugmentedIntegrator::structured;
+  double augmented_tolerance = 1e-7;
   bool verbose = false;
 };
 
