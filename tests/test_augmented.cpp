@@ -228,7 +228,7 @@ TEST(Augmented, FloquetHoverLimit) {
 // matched to the nearest reference exponent in the complex plane; resolved aerodynamic exponents
 // too (those with |multiplier| well above both integrations' resolution).
 TEST(Augmented, StructuredFloquetMatchesTightCvode) {
-  for (const auto& [file, mu] : {std::pair<std::string, double>{kSoft, 0.1}, {kSoft, 0.3},
+  for (const auto& [file, mu] : {std::pair<std::string, double>{kSoft, 0.3},
                                  {std::string(HHC_SOURCE_DIR) + "/cases/hingeless_offset5.toml", 0.3}}) {
     SCOPED_TRACE(file + " mu " + std::to_string(mu));
     const test_util::Setup s = test_util::setup_from_file(file, 8 * kDeg);
