@@ -61,7 +61,7 @@ Eigen::MatrixXd h_operator(int nh, double k) {
 
 ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& controls, const ResponseOptions& opt,
                                       const std::vector<std::string>& labels, const FourierSeries* initial,
-                                      const std::vector<double>& weights) {
+                                      const std::vector<double>& /*weights: unused (identification by participation)*/) {
   const auto t_start = Clock::now();
   const int m = model.modes(), nh = opt.harmonics, nc = 2 * nh + 1;
   const int N = opt.collocation > 0 ? opt.collocation : default_collocation_points(nh);
@@ -278,30 +278,19 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
   }
   if (res.converged && opt.floquet) {
     // Frozen-H linearization q* = B(psi) q + f about the converged response (as the
-    // quasilinearization's Floquet analysis), tabulated at opt.tabulate azimuths, monodromy by Magnus 4.
-    const int NT = std::max(opt.tabulate, 4 * nh + 1) | 1;
-    std::vector<Eigen::MatrixXd> samples(static_cast<std::size_t>(NT));
-    Eigen::VectorXd f;
-    const auto t0 = Clock::now();
-    for (int j = 0; j < NT; ++j) {
-      linearize(model, controls, res.y, &res.H, &res.H_TS, 2 * M_PI * j / NT, opt.jacobian, opt.fd_step,
-                samples[static_cast<std::size_t>(j)], f);
-      ++res.rhs_evaluations;
-    }
-    jac_time += seconds(t0);
-    const PeriodicMatrix Bt = PeriodicMatrix::from_samples(samples);
-    MonodromyOptions mo;
-    mo.tolerance = opt.floquet_tolerance;
-    MonodromyInfo info;
-    res.transition = monodromy_magnus4(Bt, mo, &info);
-    res.floquet_steps = info.steps;
-    res.floquet_error_estimate = info.error_estimate;
-    if (!info.converged) {
+    // quasilinearization's Floquet analysis), tabulated, monodromy by Magnus 4: frozen_floquet.
+    FrozenFloquet fz;
+    const bool ok = frozen_floquet(model, controls, res.y, &res.H, &res.H_TS, opt, labels, fz);
+    res.rhs_evaluations += fz.linearizations;
+    jac_time += fz.time_linearize_s;
+    res.transition = fz.transition;
+    res.floquet_steps = fz.steps;
+    res.floquet_error_estimate = fz.error_estimate;
+    if (!ok) {
       res.converged = false;
-      res.failure = "Floquet monodromy: Magnus error estimate " + std::to_string(info.error_estimate) + " above " +
-                    std::to_string(mo.tolerance) + " at " + std::to_string(info.steps) + " steps";
+      res.failure = fz.failure;
     } else {
-      res.floquet = floquet_exponents(res.transition, Bt.mean(), labels, weights);
+      res.floquet = fz.floquet;
     }
   }
   res.time_jacobian_s = jac_time;

@@ -154,8 +154,11 @@ bool frozen_floquet(const BladeModel& model, const Controls& c, const FourierSer
   const int NT = std::max(opt.tabulate, 4 * y.harmonics() + 1) | 1;
   std::vector<Eigen::MatrixXd> samples(static_cast<std::size_t>(NT));
   Eigen::VectorXd f;
+  const auto t0 = std::chrono::steady_clock::now();
   for (int j = 0; j < NT; ++j)
     linearize(model, c, y, H, H_TS, 2 * kPi * j / NT, opt.jacobian, opt.fd_step, samples[static_cast<std::size_t>(j)], f);
+  out.linearizations = NT;
+  out.time_linearize_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const PeriodicMatrix Bt = PeriodicMatrix::from_samples(samples);
   MonodromyOptions mo;
   mo.tolerance = opt.floquet_tolerance;

@@ -133,6 +133,8 @@ struct FrozenFloquet {
   std::vector<FloquetExponent> floquet;
   int steps = 0;
   double error_estimate = 0.0;
+  int linearizations = 0;        // B(psi) evaluations of the table
+  double time_linearize_s = 0.0;  // their time
   std::string failure;
 };
 bool frozen_floquet(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries* H,
