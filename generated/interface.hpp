@@ -501,4 +501,484 @@ struct inertia_ordered_report {
   static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
 };
 
+// aero_unsteady_ordered_restore_drag: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the profile drag C_d0/a (O(eps^3/2)); unsteady aerodynamic loads, H as input (Eqns 4.13-4.34) (packing: generated/aero_unsteady_ordered_restore_drag.hpp).
+struct aero_unsteady_ordered_restore_drag {
+  static constexpr const char* name = "aero_unsteady_ordered_restore_drag";
+  static constexpr int n_in = 32, n_out = 7, n_jac = 20;
+  static constexpr KernelFn fn = &hhc::kernels::aero_unsteady_ordered_restore_drag;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, psi = 20, x0 = 21, e1 = 22, beta_p = 23, mu = 24, lambda = 25, Rbar = 26, bR = 27, x_A = 28, CD0_a = 29, k_nc = 30, s_rf = 31, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18, P_xa_D_H = 19 };
+    enum : int { P_ya_D_v = 20, P_ya_D_w = 21, P_ya_D_phi = 22, P_ya_D_v_x = 23, P_ya_D_w_x = 24, P_ya_D_v_d = 25, P_ya_D_w_d = 26, P_ya_D_phi_d = 27, P_ya_D_v_x_d = 28, P_ya_D_w_x_d = 29, P_ya_D_v_dd = 30, P_ya_D_w_dd = 31, P_ya_D_phi_dd = 32, P_ya_D_u = 33, P_ya_D_u_d = 34, P_ya_D_u_dd = 35, P_ya_D_theta_G = 36, P_ya_D_theta_G_d = 37, P_ya_D_theta_G_dd = 38, P_ya_D_H = 39 };
+    enum : int { P_za_D_v = 40, P_za_D_w = 41, P_za_D_phi = 42, P_za_D_v_x = 43, P_za_D_w_x = 44, P_za_D_v_d = 45, P_za_D_w_d = 46, P_za_D_phi_d = 47, P_za_D_v_x_d = 48, P_za_D_w_x_d = 49, P_za_D_v_dd = 50, P_za_D_w_dd = 51, P_za_D_phi_dd = 52, P_za_D_u = 53, P_za_D_u_d = 54, P_za_D_u_dd = 55, P_za_D_theta_G = 56, P_za_D_theta_G_d = 57, P_za_D_theta_G_dd = 58, P_za_D_H = 59 };
+    enum : int { q_xa_D_v = 60, q_xa_D_w = 61, q_xa_D_phi = 62, q_xa_D_v_x = 63, q_xa_D_w_x = 64, q_xa_D_v_d = 65, q_xa_D_w_d = 66, q_xa_D_phi_d = 67, q_xa_D_v_x_d = 68, q_xa_D_w_x_d = 69, q_xa_D_v_dd = 70, q_xa_D_w_dd = 71, q_xa_D_phi_dd = 72, q_xa_D_u = 73, q_xa_D_u_d = 74, q_xa_D_u_dd = 75, q_xa_D_theta_G = 76, q_xa_D_theta_G_d = 77, q_xa_D_theta_G_dd = 78, q_xa_D_H = 79 };
+    enum : int { q_ya_D_v = 80, q_ya_D_w = 81, q_ya_D_phi = 82, q_ya_D_v_x = 83, q_ya_D_w_x = 84, q_ya_D_v_d = 85, q_ya_D_w_d = 86, q_ya_D_phi_d = 87, q_ya_D_v_x_d = 88, q_ya_D_w_x_d = 89, q_ya_D_v_dd = 90, q_ya_D_w_dd = 91, q_ya_D_phi_dd = 92, q_ya_D_u = 93, q_ya_D_u_d = 94, q_ya_D_u_dd = 95, q_ya_D_theta_G = 96, q_ya_D_theta_G_d = 97, q_ya_D_theta_G_dd = 98, q_ya_D_H = 99 };
+    enum : int { q_za_D_v = 100, q_za_D_w = 101, q_za_D_phi = 102, q_za_D_v_x = 103, q_za_D_w_x = 104, q_za_D_v_d = 105, q_za_D_w_d = 106, q_za_D_phi_d = 107, q_za_D_v_x_d = 108, q_za_D_w_x_d = 109, q_za_D_v_dd = 110, q_za_D_w_dd = 111, q_za_D_phi_dd = 112, q_za_D_u = 113, q_za_D_u_d = 114, q_za_D_u_dd = 115, q_za_D_theta_G = 116, q_za_D_theta_G_d = 117, q_za_D_theta_G_dd = 118, q_za_D_H = 119 };
+    enum : int { Q_D_v = 120, Q_D_w = 121, Q_D_phi = 122, Q_D_v_x = 123, Q_D_w_x = 124, Q_D_v_d = 125, Q_D_w_d = 126, Q_D_phi_d = 127, Q_D_v_x_d = 128, Q_D_w_x_d = 129, Q_D_v_dd = 130, Q_D_w_dd = 131, Q_D_phi_dd = 132, Q_D_u = 133, Q_D_u_d = 134, Q_D_u_dd = 135, Q_D_theta_G = 136, Q_D_theta_G_d = 137, Q_D_theta_G_dd = 138, Q_D_H = 139 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H };
+};
+
+// aero_unsteady_ordered_restore_apparent_mass: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the noncirculatory (apparent-mass) loads L_nc, M_nc (k_nc); unsteady aerodynamic loads, H as input (Eqns 4.13-4.34) (packing: generated/aero_unsteady_ordered_restore_apparent_mass.hpp).
+struct aero_unsteady_ordered_restore_apparent_mass {
+  static constexpr const char* name = "aero_unsteady_ordered_restore_apparent_mass";
+  static constexpr int n_in = 32, n_out = 7, n_jac = 20;
+  static constexpr KernelFn fn = &hhc::kernels::aero_unsteady_ordered_restore_apparent_mass;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, psi = 20, x0 = 21, e1 = 22, beta_p = 23, mu = 24, lambda = 25, Rbar = 26, bR = 27, x_A = 28, CD0_a = 29, k_nc = 30, s_rf = 31, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18, P_xa_D_H = 19 };
+    enum : int { P_ya_D_v = 20, P_ya_D_w = 21, P_ya_D_phi = 22, P_ya_D_v_x = 23, P_ya_D_w_x = 24, P_ya_D_v_d = 25, P_ya_D_w_d = 26, P_ya_D_phi_d = 27, P_ya_D_v_x_d = 28, P_ya_D_w_x_d = 29, P_ya_D_v_dd = 30, P_ya_D_w_dd = 31, P_ya_D_phi_dd = 32, P_ya_D_u = 33, P_ya_D_u_d = 34, P_ya_D_u_dd = 35, P_ya_D_theta_G = 36, P_ya_D_theta_G_d = 37, P_ya_D_theta_G_dd = 38, P_ya_D_H = 39 };
+    enum : int { P_za_D_v = 40, P_za_D_w = 41, P_za_D_phi = 42, P_za_D_v_x = 43, P_za_D_w_x = 44, P_za_D_v_d = 45, P_za_D_w_d = 46, P_za_D_phi_d = 47, P_za_D_v_x_d = 48, P_za_D_w_x_d = 49, P_za_D_v_dd = 50, P_za_D_w_dd = 51, P_za_D_phi_dd = 52, P_za_D_u = 53, P_za_D_u_d = 54, P_za_D_u_dd = 55, P_za_D_theta_G = 56, P_za_D_theta_G_d = 57, P_za_D_theta_G_dd = 58, P_za_D_H = 59 };
+    enum : int { q_xa_D_v = 60, q_xa_D_w = 61, q_xa_D_phi = 62, q_xa_D_v_x = 63, q_xa_D_w_x = 64, q_xa_D_v_d = 65, q_xa_D_w_d = 66, q_xa_D_phi_d = 67, q_xa_D_v_x_d = 68, q_xa_D_w_x_d = 69, q_xa_D_v_dd = 70, q_xa_D_w_dd = 71, q_xa_D_phi_dd = 72, q_xa_D_u = 73, q_xa_D_u_d = 74, q_xa_D_u_dd = 75, q_xa_D_theta_G = 76, q_xa_D_theta_G_d = 77, q_xa_D_theta_G_dd = 78, q_xa_D_H = 79 };
+    enum : int { q_ya_D_v = 80, q_ya_D_w = 81, q_ya_D_phi = 82, q_ya_D_v_x = 83, q_ya_D_w_x = 84, q_ya_D_v_d = 85, q_ya_D_w_d = 86, q_ya_D_phi_d = 87, q_ya_D_v_x_d = 88, q_ya_D_w_x_d = 89, q_ya_D_v_dd = 90, q_ya_D_w_dd = 91, q_ya_D_phi_dd = 92, q_ya_D_u = 93, q_ya_D_u_d = 94, q_ya_D_u_dd = 95, q_ya_D_theta_G = 96, q_ya_D_theta_G_d = 97, q_ya_D_theta_G_dd = 98, q_ya_D_H = 99 };
+    enum : int { q_za_D_v = 100, q_za_D_w = 101, q_za_D_phi = 102, q_za_D_v_x = 103, q_za_D_w_x = 104, q_za_D_v_d = 105, q_za_D_w_d = 106, q_za_D_phi_d = 107, q_za_D_v_x_d = 108, q_za_D_w_x_d = 109, q_za_D_v_dd = 110, q_za_D_w_dd = 111, q_za_D_phi_dd = 112, q_za_D_u = 113, q_za_D_u_d = 114, q_za_D_u_dd = 115, q_za_D_theta_G = 116, q_za_D_theta_G_d = 117, q_za_D_theta_G_dd = 118, q_za_D_H = 119 };
+    enum : int { Q_D_v = 120, Q_D_w = 121, Q_D_phi = 122, Q_D_v_x = 123, Q_D_w_x = 124, Q_D_v_d = 125, Q_D_w_d = 126, Q_D_phi_d = 127, Q_D_v_x_d = 128, Q_D_w_x_d = 129, Q_D_v_dd = 130, Q_D_w_dd = 131, Q_D_phi_dd = 132, Q_D_u = 133, Q_D_u_d = 134, Q_D_u_dd = 135, Q_D_theta_G = 136, Q_D_theta_G_d = 137, Q_D_theta_G_dd = 138, Q_D_H = 139 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H };
+};
+
+// aero_unsteady_ordered_restore_incidence_trig: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: sin, cos (theta_G + phi) of 4.31-4.32 beyond theta_G + phi, 1 (the incidence's trigonometry); unsteady aerodynamic loads, H as input (Eqns 4.13-4.34) (packing: generated/aero_unsteady_ordered_restore_incidence_trig.hpp).
+struct aero_unsteady_ordered_restore_incidence_trig {
+  static constexpr const char* name = "aero_unsteady_ordered_restore_incidence_trig";
+  static constexpr int n_in = 32, n_out = 7, n_jac = 20;
+  static constexpr KernelFn fn = &hhc::kernels::aero_unsteady_ordered_restore_incidence_trig;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, psi = 20, x0 = 21, e1 = 22, beta_p = 23, mu = 24, lambda = 25, Rbar = 26, bR = 27, x_A = 28, CD0_a = 29, k_nc = 30, s_rf = 31, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18, P_xa_D_H = 19 };
+    enum : int { P_ya_D_v = 20, P_ya_D_w = 21, P_ya_D_phi = 22, P_ya_D_v_x = 23, P_ya_D_w_x = 24, P_ya_D_v_d = 25, P_ya_D_w_d = 26, P_ya_D_phi_d = 27, P_ya_D_v_x_d = 28, P_ya_D_w_x_d = 29, P_ya_D_v_dd = 30, P_ya_D_w_dd = 31, P_ya_D_phi_dd = 32, P_ya_D_u = 33, P_ya_D_u_d = 34, P_ya_D_u_dd = 35, P_ya_D_theta_G = 36, P_ya_D_theta_G_d = 37, P_ya_D_theta_G_dd = 38, P_ya_D_H = 39 };
+    enum : int { P_za_D_v = 40, P_za_D_w = 41, P_za_D_phi = 42, P_za_D_v_x = 43, P_za_D_w_x = 44, P_za_D_v_d = 45, P_za_D_w_d = 46, P_za_D_phi_d = 47, P_za_D_v_x_d = 48, P_za_D_w_x_d = 49, P_za_D_v_dd = 50, P_za_D_w_dd = 51, P_za_D_phi_dd = 52, P_za_D_u = 53, P_za_D_u_d = 54, P_za_D_u_dd = 55, P_za_D_theta_G = 56, P_za_D_theta_G_d = 57, P_za_D_theta_G_dd = 58, P_za_D_H = 59 };
+    enum : int { q_xa_D_v = 60, q_xa_D_w = 61, q_xa_D_phi = 62, q_xa_D_v_x = 63, q_xa_D_w_x = 64, q_xa_D_v_d = 65, q_xa_D_w_d = 66, q_xa_D_phi_d = 67, q_xa_D_v_x_d = 68, q_xa_D_w_x_d = 69, q_xa_D_v_dd = 70, q_xa_D_w_dd = 71, q_xa_D_phi_dd = 72, q_xa_D_u = 73, q_xa_D_u_d = 74, q_xa_D_u_dd = 75, q_xa_D_theta_G = 76, q_xa_D_theta_G_d = 77, q_xa_D_theta_G_dd = 78, q_xa_D_H = 79 };
+    enum : int { q_ya_D_v = 80, q_ya_D_w = 81, q_ya_D_phi = 82, q_ya_D_v_x = 83, q_ya_D_w_x = 84, q_ya_D_v_d = 85, q_ya_D_w_d = 86, q_ya_D_phi_d = 87, q_ya_D_v_x_d = 88, q_ya_D_w_x_d = 89, q_ya_D_v_dd = 90, q_ya_D_w_dd = 91, q_ya_D_phi_dd = 92, q_ya_D_u = 93, q_ya_D_u_d = 94, q_ya_D_u_dd = 95, q_ya_D_theta_G = 96, q_ya_D_theta_G_d = 97, q_ya_D_theta_G_dd = 98, q_ya_D_H = 99 };
+    enum : int { q_za_D_v = 100, q_za_D_w = 101, q_za_D_phi = 102, q_za_D_v_x = 103, q_za_D_w_x = 104, q_za_D_v_d = 105, q_za_D_w_d = 106, q_za_D_phi_d = 107, q_za_D_v_x_d = 108, q_za_D_w_x_d = 109, q_za_D_v_dd = 110, q_za_D_w_dd = 111, q_za_D_phi_dd = 112, q_za_D_u = 113, q_za_D_u_d = 114, q_za_D_u_dd = 115, q_za_D_theta_G = 116, q_za_D_theta_G_d = 117, q_za_D_theta_G_dd = 118, q_za_D_H = 119 };
+    enum : int { Q_D_v = 120, Q_D_w = 121, Q_D_phi = 122, Q_D_v_x = 123, Q_D_w_x = 124, Q_D_v_d = 125, Q_D_w_d = 126, Q_D_phi_d = 127, Q_D_v_x_d = 128, Q_D_w_x_d = 129, Q_D_v_dd = 130, Q_D_w_dd = 131, Q_D_phi_dd = 132, Q_D_u = 133, Q_D_u_d = 134, Q_D_u_dd = 135, Q_D_theta_G = 136, Q_D_theta_G_d = 137, Q_D_theta_G_dd = 138, Q_D_H = 139 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H };
+};
+
+// aero_unsteady_ordered_restore_torsion_trig: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: sin, cos phi of 4.13 (velocities in the twisted frame) beyond phi, 1; unsteady aerodynamic loads, H as input (Eqns 4.13-4.34) (packing: generated/aero_unsteady_ordered_restore_torsion_trig.hpp).
+struct aero_unsteady_ordered_restore_torsion_trig {
+  static constexpr const char* name = "aero_unsteady_ordered_restore_torsion_trig";
+  static constexpr int n_in = 32, n_out = 7, n_jac = 20;
+  static constexpr KernelFn fn = &hhc::kernels::aero_unsteady_ordered_restore_torsion_trig;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, psi = 20, x0 = 21, e1 = 22, beta_p = 23, mu = 24, lambda = 25, Rbar = 26, bR = 27, x_A = 28, CD0_a = 29, k_nc = 30, s_rf = 31, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18, P_xa_D_H = 19 };
+    enum : int { P_ya_D_v = 20, P_ya_D_w = 21, P_ya_D_phi = 22, P_ya_D_v_x = 23, P_ya_D_w_x = 24, P_ya_D_v_d = 25, P_ya_D_w_d = 26, P_ya_D_phi_d = 27, P_ya_D_v_x_d = 28, P_ya_D_w_x_d = 29, P_ya_D_v_dd = 30, P_ya_D_w_dd = 31, P_ya_D_phi_dd = 32, P_ya_D_u = 33, P_ya_D_u_d = 34, P_ya_D_u_dd = 35, P_ya_D_theta_G = 36, P_ya_D_theta_G_d = 37, P_ya_D_theta_G_dd = 38, P_ya_D_H = 39 };
+    enum : int { P_za_D_v = 40, P_za_D_w = 41, P_za_D_phi = 42, P_za_D_v_x = 43, P_za_D_w_x = 44, P_za_D_v_d = 45, P_za_D_w_d = 46, P_za_D_phi_d = 47, P_za_D_v_x_d = 48, P_za_D_w_x_d = 49, P_za_D_v_dd = 50, P_za_D_w_dd = 51, P_za_D_phi_dd = 52, P_za_D_u = 53, P_za_D_u_d = 54, P_za_D_u_dd = 55, P_za_D_theta_G = 56, P_za_D_theta_G_d = 57, P_za_D_theta_G_dd = 58, P_za_D_H = 59 };
+    enum : int { q_xa_D_v = 60, q_xa_D_w = 61, q_xa_D_phi = 62, q_xa_D_v_x = 63, q_xa_D_w_x = 64, q_xa_D_v_d = 65, q_xa_D_w_d = 66, q_xa_D_phi_d = 67, q_xa_D_v_x_d = 68, q_xa_D_w_x_d = 69, q_xa_D_v_dd = 70, q_xa_D_w_dd = 71, q_xa_D_phi_dd = 72, q_xa_D_u = 73, q_xa_D_u_d = 74, q_xa_D_u_dd = 75, q_xa_D_theta_G = 76, q_xa_D_theta_G_d = 77, q_xa_D_theta_G_dd = 78, q_xa_D_H = 79 };
+    enum : int { q_ya_D_v = 80, q_ya_D_w = 81, q_ya_D_phi = 82, q_ya_D_v_x = 83, q_ya_D_w_x = 84, q_ya_D_v_d = 85, q_ya_D_w_d = 86, q_ya_D_phi_d = 87, q_ya_D_v_x_d = 88, q_ya_D_w_x_d = 89, q_ya_D_v_dd = 90, q_ya_D_w_dd = 91, q_ya_D_phi_dd = 92, q_ya_D_u = 93, q_ya_D_u_d = 94, q_ya_D_u_dd = 95, q_ya_D_theta_G = 96, q_ya_D_theta_G_d = 97, q_ya_D_theta_G_dd = 98, q_ya_D_H = 99 };
+    enum : int { q_za_D_v = 100, q_za_D_w = 101, q_za_D_phi = 102, q_za_D_v_x = 103, q_za_D_w_x = 104, q_za_D_v_d = 105, q_za_D_w_d = 106, q_za_D_phi_d = 107, q_za_D_v_x_d = 108, q_za_D_w_x_d = 109, q_za_D_v_dd = 110, q_za_D_w_dd = 111, q_za_D_phi_dd = 112, q_za_D_u = 113, q_za_D_u_d = 114, q_za_D_u_dd = 115, q_za_D_theta_G = 116, q_za_D_theta_G_d = 117, q_za_D_theta_G_dd = 118, q_za_D_H = 119 };
+    enum : int { Q_D_v = 120, Q_D_w = 121, Q_D_phi = 122, Q_D_v_x = 123, Q_D_w_x = 124, Q_D_v_d = 125, Q_D_w_d = 126, Q_D_phi_d = 127, Q_D_v_x_d = 128, Q_D_w_x_d = 129, Q_D_v_dd = 130, Q_D_w_dd = 131, Q_D_phi_dd = 132, Q_D_u = 133, Q_D_u_d = 134, Q_D_u_dd = 135, Q_D_theta_G = 136, Q_D_theta_G_d = 137, Q_D_theta_G_dd = 138, Q_D_H = 139 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H };
+};
+
+// aero_unsteady_ordered_restore_all: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: every group of this kernel at once; unsteady aerodynamic loads, H as input (Eqns 4.13-4.34) (packing: generated/aero_unsteady_ordered_restore_all.hpp).
+struct aero_unsteady_ordered_restore_all {
+  static constexpr const char* name = "aero_unsteady_ordered_restore_all";
+  static constexpr int n_in = 32, n_out = 7, n_jac = 20;
+  static constexpr KernelFn fn = &hhc::kernels::aero_unsteady_ordered_restore_all;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, psi = 20, x0 = 21, e1 = 22, beta_p = 23, mu = 24, lambda = 25, Rbar = 26, bR = 27, x_A = 28, CD0_a = 29, k_nc = 30, s_rf = 31, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18, P_xa_D_H = 19 };
+    enum : int { P_ya_D_v = 20, P_ya_D_w = 21, P_ya_D_phi = 22, P_ya_D_v_x = 23, P_ya_D_w_x = 24, P_ya_D_v_d = 25, P_ya_D_w_d = 26, P_ya_D_phi_d = 27, P_ya_D_v_x_d = 28, P_ya_D_w_x_d = 29, P_ya_D_v_dd = 30, P_ya_D_w_dd = 31, P_ya_D_phi_dd = 32, P_ya_D_u = 33, P_ya_D_u_d = 34, P_ya_D_u_dd = 35, P_ya_D_theta_G = 36, P_ya_D_theta_G_d = 37, P_ya_D_theta_G_dd = 38, P_ya_D_H = 39 };
+    enum : int { P_za_D_v = 40, P_za_D_w = 41, P_za_D_phi = 42, P_za_D_v_x = 43, P_za_D_w_x = 44, P_za_D_v_d = 45, P_za_D_w_d = 46, P_za_D_phi_d = 47, P_za_D_v_x_d = 48, P_za_D_w_x_d = 49, P_za_D_v_dd = 50, P_za_D_w_dd = 51, P_za_D_phi_dd = 52, P_za_D_u = 53, P_za_D_u_d = 54, P_za_D_u_dd = 55, P_za_D_theta_G = 56, P_za_D_theta_G_d = 57, P_za_D_theta_G_dd = 58, P_za_D_H = 59 };
+    enum : int { q_xa_D_v = 60, q_xa_D_w = 61, q_xa_D_phi = 62, q_xa_D_v_x = 63, q_xa_D_w_x = 64, q_xa_D_v_d = 65, q_xa_D_w_d = 66, q_xa_D_phi_d = 67, q_xa_D_v_x_d = 68, q_xa_D_w_x_d = 69, q_xa_D_v_dd = 70, q_xa_D_w_dd = 71, q_xa_D_phi_dd = 72, q_xa_D_u = 73, q_xa_D_u_d = 74, q_xa_D_u_dd = 75, q_xa_D_theta_G = 76, q_xa_D_theta_G_d = 77, q_xa_D_theta_G_dd = 78, q_xa_D_H = 79 };
+    enum : int { q_ya_D_v = 80, q_ya_D_w = 81, q_ya_D_phi = 82, q_ya_D_v_x = 83, q_ya_D_w_x = 84, q_ya_D_v_d = 85, q_ya_D_w_d = 86, q_ya_D_phi_d = 87, q_ya_D_v_x_d = 88, q_ya_D_w_x_d = 89, q_ya_D_v_dd = 90, q_ya_D_w_dd = 91, q_ya_D_phi_dd = 92, q_ya_D_u = 93, q_ya_D_u_d = 94, q_ya_D_u_dd = 95, q_ya_D_theta_G = 96, q_ya_D_theta_G_d = 97, q_ya_D_theta_G_dd = 98, q_ya_D_H = 99 };
+    enum : int { q_za_D_v = 100, q_za_D_w = 101, q_za_D_phi = 102, q_za_D_v_x = 103, q_za_D_w_x = 104, q_za_D_v_d = 105, q_za_D_w_d = 106, q_za_D_phi_d = 107, q_za_D_v_x_d = 108, q_za_D_w_x_d = 109, q_za_D_v_dd = 110, q_za_D_w_dd = 111, q_za_D_phi_dd = 112, q_za_D_u = 113, q_za_D_u_d = 114, q_za_D_u_dd = 115, q_za_D_theta_G = 116, q_za_D_theta_G_d = 117, q_za_D_theta_G_dd = 118, q_za_D_H = 119 };
+    enum : int { Q_D_v = 120, Q_D_w = 121, Q_D_phi = 122, Q_D_v_x = 123, Q_D_w_x = 124, Q_D_v_d = 125, Q_D_w_d = 126, Q_D_phi_d = 127, Q_D_v_x_d = 128, Q_D_w_x_d = 129, Q_D_v_dd = 130, Q_D_w_dd = 131, Q_D_phi_dd = 132, Q_D_u = 133, Q_D_u_d = 134, Q_D_u_dd = 135, Q_D_theta_G = 136, Q_D_theta_G_d = 137, Q_D_theta_G_dd = 138, Q_D_H = 139 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H };
+};
+
+// aero_unsteady_ordered_restore_other: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the dropped terms that no group of this kernel contains; unsteady aerodynamic loads, H as input (Eqns 4.13-4.34) (packing: generated/aero_unsteady_ordered_restore_other.hpp).
+struct aero_unsteady_ordered_restore_other {
+  static constexpr const char* name = "aero_unsteady_ordered_restore_other";
+  static constexpr int n_in = 32, n_out = 7, n_jac = 20;
+  static constexpr KernelFn fn = &hhc::kernels::aero_unsteady_ordered_restore_other;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, psi = 20, x0 = 21, e1 = 22, beta_p = 23, mu = 24, lambda = 25, Rbar = 26, bR = 27, x_A = 28, CD0_a = 29, k_nc = 30, s_rf = 31, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, H = 19, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18, P_xa_D_H = 19 };
+    enum : int { P_ya_D_v = 20, P_ya_D_w = 21, P_ya_D_phi = 22, P_ya_D_v_x = 23, P_ya_D_w_x = 24, P_ya_D_v_d = 25, P_ya_D_w_d = 26, P_ya_D_phi_d = 27, P_ya_D_v_x_d = 28, P_ya_D_w_x_d = 29, P_ya_D_v_dd = 30, P_ya_D_w_dd = 31, P_ya_D_phi_dd = 32, P_ya_D_u = 33, P_ya_D_u_d = 34, P_ya_D_u_dd = 35, P_ya_D_theta_G = 36, P_ya_D_theta_G_d = 37, P_ya_D_theta_G_dd = 38, P_ya_D_H = 39 };
+    enum : int { P_za_D_v = 40, P_za_D_w = 41, P_za_D_phi = 42, P_za_D_v_x = 43, P_za_D_w_x = 44, P_za_D_v_d = 45, P_za_D_w_d = 46, P_za_D_phi_d = 47, P_za_D_v_x_d = 48, P_za_D_w_x_d = 49, P_za_D_v_dd = 50, P_za_D_w_dd = 51, P_za_D_phi_dd = 52, P_za_D_u = 53, P_za_D_u_d = 54, P_za_D_u_dd = 55, P_za_D_theta_G = 56, P_za_D_theta_G_d = 57, P_za_D_theta_G_dd = 58, P_za_D_H = 59 };
+    enum : int { q_xa_D_v = 60, q_xa_D_w = 61, q_xa_D_phi = 62, q_xa_D_v_x = 63, q_xa_D_w_x = 64, q_xa_D_v_d = 65, q_xa_D_w_d = 66, q_xa_D_phi_d = 67, q_xa_D_v_x_d = 68, q_xa_D_w_x_d = 69, q_xa_D_v_dd = 70, q_xa_D_w_dd = 71, q_xa_D_phi_dd = 72, q_xa_D_u = 73, q_xa_D_u_d = 74, q_xa_D_u_dd = 75, q_xa_D_theta_G = 76, q_xa_D_theta_G_d = 77, q_xa_D_theta_G_dd = 78, q_xa_D_H = 79 };
+    enum : int { q_ya_D_v = 80, q_ya_D_w = 81, q_ya_D_phi = 82, q_ya_D_v_x = 83, q_ya_D_w_x = 84, q_ya_D_v_d = 85, q_ya_D_w_d = 86, q_ya_D_phi_d = 87, q_ya_D_v_x_d = 88, q_ya_D_w_x_d = 89, q_ya_D_v_dd = 90, q_ya_D_w_dd = 91, q_ya_D_phi_dd = 92, q_ya_D_u = 93, q_ya_D_u_d = 94, q_ya_D_u_dd = 95, q_ya_D_theta_G = 96, q_ya_D_theta_G_d = 97, q_ya_D_theta_G_dd = 98, q_ya_D_H = 99 };
+    enum : int { q_za_D_v = 100, q_za_D_w = 101, q_za_D_phi = 102, q_za_D_v_x = 103, q_za_D_w_x = 104, q_za_D_v_d = 105, q_za_D_w_d = 106, q_za_D_phi_d = 107, q_za_D_v_x_d = 108, q_za_D_w_x_d = 109, q_za_D_v_dd = 110, q_za_D_w_dd = 111, q_za_D_phi_dd = 112, q_za_D_u = 113, q_za_D_u_d = 114, q_za_D_u_dd = 115, q_za_D_theta_G = 116, q_za_D_theta_G_d = 117, q_za_D_theta_G_dd = 118, q_za_D_H = 119 };
+    enum : int { Q_D_v = 120, Q_D_w = 121, Q_D_phi = 122, Q_D_v_x = 123, Q_D_w_x = 124, Q_D_v_d = 125, Q_D_w_d = 126, Q_D_phi_d = 127, Q_D_v_x_d = 128, Q_D_w_x_d = 129, Q_D_v_dd = 130, Q_D_w_dd = 131, Q_D_phi_dd = 132, Q_D_u = 133, Q_D_u_d = 134, Q_D_u_dd = 135, Q_D_theta_G = 136, Q_D_theta_G_d = 137, Q_D_theta_G_dd = 138, Q_D_H = 139 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::H };
+};
+
+// aero_quasisteady_ordered_restore_drag: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the profile drag C_d0/a (O(eps^3/2)); quasisteady aerodynamic loads, H = Q/2 (Eqns 4.13-4.34, 4.64) (packing: generated/aero_quasisteady_ordered_restore_drag.hpp).
+struct aero_quasisteady_ordered_restore_drag {
+  static constexpr const char* name = "aero_quasisteady_ordered_restore_drag";
+  static constexpr int n_in = 31, n_out = 7, n_jac = 19;
+  static constexpr KernelFn fn = &hhc::kernels::aero_quasisteady_ordered_restore_drag;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, psi = 19, x0 = 20, e1 = 21, beta_p = 22, mu = 23, lambda = 24, Rbar = 25, bR = 26, x_A = 27, CD0_a = 28, k_nc = 29, s_rf = 30, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18 };
+    enum : int { P_ya_D_v = 19, P_ya_D_w = 20, P_ya_D_phi = 21, P_ya_D_v_x = 22, P_ya_D_w_x = 23, P_ya_D_v_d = 24, P_ya_D_w_d = 25, P_ya_D_phi_d = 26, P_ya_D_v_x_d = 27, P_ya_D_w_x_d = 28, P_ya_D_v_dd = 29, P_ya_D_w_dd = 30, P_ya_D_phi_dd = 31, P_ya_D_u = 32, P_ya_D_u_d = 33, P_ya_D_u_dd = 34, P_ya_D_theta_G = 35, P_ya_D_theta_G_d = 36, P_ya_D_theta_G_dd = 37 };
+    enum : int { P_za_D_v = 38, P_za_D_w = 39, P_za_D_phi = 40, P_za_D_v_x = 41, P_za_D_w_x = 42, P_za_D_v_d = 43, P_za_D_w_d = 44, P_za_D_phi_d = 45, P_za_D_v_x_d = 46, P_za_D_w_x_d = 47, P_za_D_v_dd = 48, P_za_D_w_dd = 49, P_za_D_phi_dd = 50, P_za_D_u = 51, P_za_D_u_d = 52, P_za_D_u_dd = 53, P_za_D_theta_G = 54, P_za_D_theta_G_d = 55, P_za_D_theta_G_dd = 56 };
+    enum : int { q_xa_D_v = 57, q_xa_D_w = 58, q_xa_D_phi = 59, q_xa_D_v_x = 60, q_xa_D_w_x = 61, q_xa_D_v_d = 62, q_xa_D_w_d = 63, q_xa_D_phi_d = 64, q_xa_D_v_x_d = 65, q_xa_D_w_x_d = 66, q_xa_D_v_dd = 67, q_xa_D_w_dd = 68, q_xa_D_phi_dd = 69, q_xa_D_u = 70, q_xa_D_u_d = 71, q_xa_D_u_dd = 72, q_xa_D_theta_G = 73, q_xa_D_theta_G_d = 74, q_xa_D_theta_G_dd = 75 };
+    enum : int { q_ya_D_v = 76, q_ya_D_w = 77, q_ya_D_phi = 78, q_ya_D_v_x = 79, q_ya_D_w_x = 80, q_ya_D_v_d = 81, q_ya_D_w_d = 82, q_ya_D_phi_d = 83, q_ya_D_v_x_d = 84, q_ya_D_w_x_d = 85, q_ya_D_v_dd = 86, q_ya_D_w_dd = 87, q_ya_D_phi_dd = 88, q_ya_D_u = 89, q_ya_D_u_d = 90, q_ya_D_u_dd = 91, q_ya_D_theta_G = 92, q_ya_D_theta_G_d = 93, q_ya_D_theta_G_dd = 94 };
+    enum : int { q_za_D_v = 95, q_za_D_w = 96, q_za_D_phi = 97, q_za_D_v_x = 98, q_za_D_w_x = 99, q_za_D_v_d = 100, q_za_D_w_d = 101, q_za_D_phi_d = 102, q_za_D_v_x_d = 103, q_za_D_w_x_d = 104, q_za_D_v_dd = 105, q_za_D_w_dd = 106, q_za_D_phi_dd = 107, q_za_D_u = 108, q_za_D_u_d = 109, q_za_D_u_dd = 110, q_za_D_theta_G = 111, q_za_D_theta_G_d = 112, q_za_D_theta_G_dd = 113 };
+    enum : int { Q_D_v = 114, Q_D_w = 115, Q_D_phi = 116, Q_D_v_x = 117, Q_D_w_x = 118, Q_D_v_d = 119, Q_D_w_d = 120, Q_D_phi_d = 121, Q_D_v_x_d = 122, Q_D_w_x_d = 123, Q_D_v_dd = 124, Q_D_w_dd = 125, Q_D_phi_dd = 126, Q_D_u = 127, Q_D_u_d = 128, Q_D_u_dd = 129, Q_D_theta_G = 130, Q_D_theta_G_d = 131, Q_D_theta_G_dd = 132 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// aero_quasisteady_ordered_restore_apparent_mass: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the noncirculatory (apparent-mass) loads L_nc, M_nc (k_nc); quasisteady aerodynamic loads, H = Q/2 (Eqns 4.13-4.34, 4.64) (packing: generated/aero_quasisteady_ordered_restore_apparent_mass.hpp).
+struct aero_quasisteady_ordered_restore_apparent_mass {
+  static constexpr const char* name = "aero_quasisteady_ordered_restore_apparent_mass";
+  static constexpr int n_in = 31, n_out = 7, n_jac = 19;
+  static constexpr KernelFn fn = &hhc::kernels::aero_quasisteady_ordered_restore_apparent_mass;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, psi = 19, x0 = 20, e1 = 21, beta_p = 22, mu = 23, lambda = 24, Rbar = 25, bR = 26, x_A = 27, CD0_a = 28, k_nc = 29, s_rf = 30, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18 };
+    enum : int { P_ya_D_v = 19, P_ya_D_w = 20, P_ya_D_phi = 21, P_ya_D_v_x = 22, P_ya_D_w_x = 23, P_ya_D_v_d = 24, P_ya_D_w_d = 25, P_ya_D_phi_d = 26, P_ya_D_v_x_d = 27, P_ya_D_w_x_d = 28, P_ya_D_v_dd = 29, P_ya_D_w_dd = 30, P_ya_D_phi_dd = 31, P_ya_D_u = 32, P_ya_D_u_d = 33, P_ya_D_u_dd = 34, P_ya_D_theta_G = 35, P_ya_D_theta_G_d = 36, P_ya_D_theta_G_dd = 37 };
+    enum : int { P_za_D_v = 38, P_za_D_w = 39, P_za_D_phi = 40, P_za_D_v_x = 41, P_za_D_w_x = 42, P_za_D_v_d = 43, P_za_D_w_d = 44, P_za_D_phi_d = 45, P_za_D_v_x_d = 46, P_za_D_w_x_d = 47, P_za_D_v_dd = 48, P_za_D_w_dd = 49, P_za_D_phi_dd = 50, P_za_D_u = 51, P_za_D_u_d = 52, P_za_D_u_dd = 53, P_za_D_theta_G = 54, P_za_D_theta_G_d = 55, P_za_D_theta_G_dd = 56 };
+    enum : int { q_xa_D_v = 57, q_xa_D_w = 58, q_xa_D_phi = 59, q_xa_D_v_x = 60, q_xa_D_w_x = 61, q_xa_D_v_d = 62, q_xa_D_w_d = 63, q_xa_D_phi_d = 64, q_xa_D_v_x_d = 65, q_xa_D_w_x_d = 66, q_xa_D_v_dd = 67, q_xa_D_w_dd = 68, q_xa_D_phi_dd = 69, q_xa_D_u = 70, q_xa_D_u_d = 71, q_xa_D_u_dd = 72, q_xa_D_theta_G = 73, q_xa_D_theta_G_d = 74, q_xa_D_theta_G_dd = 75 };
+    enum : int { q_ya_D_v = 76, q_ya_D_w = 77, q_ya_D_phi = 78, q_ya_D_v_x = 79, q_ya_D_w_x = 80, q_ya_D_v_d = 81, q_ya_D_w_d = 82, q_ya_D_phi_d = 83, q_ya_D_v_x_d = 84, q_ya_D_w_x_d = 85, q_ya_D_v_dd = 86, q_ya_D_w_dd = 87, q_ya_D_phi_dd = 88, q_ya_D_u = 89, q_ya_D_u_d = 90, q_ya_D_u_dd = 91, q_ya_D_theta_G = 92, q_ya_D_theta_G_d = 93, q_ya_D_theta_G_dd = 94 };
+    enum : int { q_za_D_v = 95, q_za_D_w = 96, q_za_D_phi = 97, q_za_D_v_x = 98, q_za_D_w_x = 99, q_za_D_v_d = 100, q_za_D_w_d = 101, q_za_D_phi_d = 102, q_za_D_v_x_d = 103, q_za_D_w_x_d = 104, q_za_D_v_dd = 105, q_za_D_w_dd = 106, q_za_D_phi_dd = 107, q_za_D_u = 108, q_za_D_u_d = 109, q_za_D_u_dd = 110, q_za_D_theta_G = 111, q_za_D_theta_G_d = 112, q_za_D_theta_G_dd = 113 };
+    enum : int { Q_D_v = 114, Q_D_w = 115, Q_D_phi = 116, Q_D_v_x = 117, Q_D_w_x = 118, Q_D_v_d = 119, Q_D_w_d = 120, Q_D_phi_d = 121, Q_D_v_x_d = 122, Q_D_w_x_d = 123, Q_D_v_dd = 124, Q_D_w_dd = 125, Q_D_phi_dd = 126, Q_D_u = 127, Q_D_u_d = 128, Q_D_u_dd = 129, Q_D_theta_G = 130, Q_D_theta_G_d = 131, Q_D_theta_G_dd = 132 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// aero_quasisteady_ordered_restore_incidence_trig: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: sin, cos (theta_G + phi) of 4.31-4.32 beyond theta_G + phi, 1 (the incidence's trigonometry); quasisteady aerodynamic loads, H = Q/2 (Eqns 4.13-4.34, 4.64) (packing: generated/aero_quasisteady_ordered_restore_incidence_trig.hpp).
+struct aero_quasisteady_ordered_restore_incidence_trig {
+  static constexpr const char* name = "aero_quasisteady_ordered_restore_incidence_trig";
+  static constexpr int n_in = 31, n_out = 7, n_jac = 19;
+  static constexpr KernelFn fn = &hhc::kernels::aero_quasisteady_ordered_restore_incidence_trig;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, psi = 19, x0 = 20, e1 = 21, beta_p = 22, mu = 23, lambda = 24, Rbar = 25, bR = 26, x_A = 27, CD0_a = 28, k_nc = 29, s_rf = 30, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18 };
+    enum : int { P_ya_D_v = 19, P_ya_D_w = 20, P_ya_D_phi = 21, P_ya_D_v_x = 22, P_ya_D_w_x = 23, P_ya_D_v_d = 24, P_ya_D_w_d = 25, P_ya_D_phi_d = 26, P_ya_D_v_x_d = 27, P_ya_D_w_x_d = 28, P_ya_D_v_dd = 29, P_ya_D_w_dd = 30, P_ya_D_phi_dd = 31, P_ya_D_u = 32, P_ya_D_u_d = 33, P_ya_D_u_dd = 34, P_ya_D_theta_G = 35, P_ya_D_theta_G_d = 36, P_ya_D_theta_G_dd = 37 };
+    enum : int { P_za_D_v = 38, P_za_D_w = 39, P_za_D_phi = 40, P_za_D_v_x = 41, P_za_D_w_x = 42, P_za_D_v_d = 43, P_za_D_w_d = 44, P_za_D_phi_d = 45, P_za_D_v_x_d = 46, P_za_D_w_x_d = 47, P_za_D_v_dd = 48, P_za_D_w_dd = 49, P_za_D_phi_dd = 50, P_za_D_u = 51, P_za_D_u_d = 52, P_za_D_u_dd = 53, P_za_D_theta_G = 54, P_za_D_theta_G_d = 55, P_za_D_theta_G_dd = 56 };
+    enum : int { q_xa_D_v = 57, q_xa_D_w = 58, q_xa_D_phi = 59, q_xa_D_v_x = 60, q_xa_D_w_x = 61, q_xa_D_v_d = 62, q_xa_D_w_d = 63, q_xa_D_phi_d = 64, q_xa_D_v_x_d = 65, q_xa_D_w_x_d = 66, q_xa_D_v_dd = 67, q_xa_D_w_dd = 68, q_xa_D_phi_dd = 69, q_xa_D_u = 70, q_xa_D_u_d = 71, q_xa_D_u_dd = 72, q_xa_D_theta_G = 73, q_xa_D_theta_G_d = 74, q_xa_D_theta_G_dd = 75 };
+    enum : int { q_ya_D_v = 76, q_ya_D_w = 77, q_ya_D_phi = 78, q_ya_D_v_x = 79, q_ya_D_w_x = 80, q_ya_D_v_d = 81, q_ya_D_w_d = 82, q_ya_D_phi_d = 83, q_ya_D_v_x_d = 84, q_ya_D_w_x_d = 85, q_ya_D_v_dd = 86, q_ya_D_w_dd = 87, q_ya_D_phi_dd = 88, q_ya_D_u = 89, q_ya_D_u_d = 90, q_ya_D_u_dd = 91, q_ya_D_theta_G = 92, q_ya_D_theta_G_d = 93, q_ya_D_theta_G_dd = 94 };
+    enum : int { q_za_D_v = 95, q_za_D_w = 96, q_za_D_phi = 97, q_za_D_v_x = 98, q_za_D_w_x = 99, q_za_D_v_d = 100, q_za_D_w_d = 101, q_za_D_phi_d = 102, q_za_D_v_x_d = 103, q_za_D_w_x_d = 104, q_za_D_v_dd = 105, q_za_D_w_dd = 106, q_za_D_phi_dd = 107, q_za_D_u = 108, q_za_D_u_d = 109, q_za_D_u_dd = 110, q_za_D_theta_G = 111, q_za_D_theta_G_d = 112, q_za_D_theta_G_dd = 113 };
+    enum : int { Q_D_v = 114, Q_D_w = 115, Q_D_phi = 116, Q_D_v_x = 117, Q_D_w_x = 118, Q_D_v_d = 119, Q_D_w_d = 120, Q_D_phi_d = 121, Q_D_v_x_d = 122, Q_D_w_x_d = 123, Q_D_v_dd = 124, Q_D_w_dd = 125, Q_D_phi_dd = 126, Q_D_u = 127, Q_D_u_d = 128, Q_D_u_dd = 129, Q_D_theta_G = 130, Q_D_theta_G_d = 131, Q_D_theta_G_dd = 132 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// aero_quasisteady_ordered_restore_torsion_trig: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: sin, cos phi of 4.13 (velocities in the twisted frame) beyond phi, 1; quasisteady aerodynamic loads, H = Q/2 (Eqns 4.13-4.34, 4.64) (packing: generated/aero_quasisteady_ordered_restore_torsion_trig.hpp).
+struct aero_quasisteady_ordered_restore_torsion_trig {
+  static constexpr const char* name = "aero_quasisteady_ordered_restore_torsion_trig";
+  static constexpr int n_in = 31, n_out = 7, n_jac = 19;
+  static constexpr KernelFn fn = &hhc::kernels::aero_quasisteady_ordered_restore_torsion_trig;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, psi = 19, x0 = 20, e1 = 21, beta_p = 22, mu = 23, lambda = 24, Rbar = 25, bR = 26, x_A = 27, CD0_a = 28, k_nc = 29, s_rf = 30, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18 };
+    enum : int { P_ya_D_v = 19, P_ya_D_w = 20, P_ya_D_phi = 21, P_ya_D_v_x = 22, P_ya_D_w_x = 23, P_ya_D_v_d = 24, P_ya_D_w_d = 25, P_ya_D_phi_d = 26, P_ya_D_v_x_d = 27, P_ya_D_w_x_d = 28, P_ya_D_v_dd = 29, P_ya_D_w_dd = 30, P_ya_D_phi_dd = 31, P_ya_D_u = 32, P_ya_D_u_d = 33, P_ya_D_u_dd = 34, P_ya_D_theta_G = 35, P_ya_D_theta_G_d = 36, P_ya_D_theta_G_dd = 37 };
+    enum : int { P_za_D_v = 38, P_za_D_w = 39, P_za_D_phi = 40, P_za_D_v_x = 41, P_za_D_w_x = 42, P_za_D_v_d = 43, P_za_D_w_d = 44, P_za_D_phi_d = 45, P_za_D_v_x_d = 46, P_za_D_w_x_d = 47, P_za_D_v_dd = 48, P_za_D_w_dd = 49, P_za_D_phi_dd = 50, P_za_D_u = 51, P_za_D_u_d = 52, P_za_D_u_dd = 53, P_za_D_theta_G = 54, P_za_D_theta_G_d = 55, P_za_D_theta_G_dd = 56 };
+    enum : int { q_xa_D_v = 57, q_xa_D_w = 58, q_xa_D_phi = 59, q_xa_D_v_x = 60, q_xa_D_w_x = 61, q_xa_D_v_d = 62, q_xa_D_w_d = 63, q_xa_D_phi_d = 64, q_xa_D_v_x_d = 65, q_xa_D_w_x_d = 66, q_xa_D_v_dd = 67, q_xa_D_w_dd = 68, q_xa_D_phi_dd = 69, q_xa_D_u = 70, q_xa_D_u_d = 71, q_xa_D_u_dd = 72, q_xa_D_theta_G = 73, q_xa_D_theta_G_d = 74, q_xa_D_theta_G_dd = 75 };
+    enum : int { q_ya_D_v = 76, q_ya_D_w = 77, q_ya_D_phi = 78, q_ya_D_v_x = 79, q_ya_D_w_x = 80, q_ya_D_v_d = 81, q_ya_D_w_d = 82, q_ya_D_phi_d = 83, q_ya_D_v_x_d = 84, q_ya_D_w_x_d = 85, q_ya_D_v_dd = 86, q_ya_D_w_dd = 87, q_ya_D_phi_dd = 88, q_ya_D_u = 89, q_ya_D_u_d = 90, q_ya_D_u_dd = 91, q_ya_D_theta_G = 92, q_ya_D_theta_G_d = 93, q_ya_D_theta_G_dd = 94 };
+    enum : int { q_za_D_v = 95, q_za_D_w = 96, q_za_D_phi = 97, q_za_D_v_x = 98, q_za_D_w_x = 99, q_za_D_v_d = 100, q_za_D_w_d = 101, q_za_D_phi_d = 102, q_za_D_v_x_d = 103, q_za_D_w_x_d = 104, q_za_D_v_dd = 105, q_za_D_w_dd = 106, q_za_D_phi_dd = 107, q_za_D_u = 108, q_za_D_u_d = 109, q_za_D_u_dd = 110, q_za_D_theta_G = 111, q_za_D_theta_G_d = 112, q_za_D_theta_G_dd = 113 };
+    enum : int { Q_D_v = 114, Q_D_w = 115, Q_D_phi = 116, Q_D_v_x = 117, Q_D_w_x = 118, Q_D_v_d = 119, Q_D_w_d = 120, Q_D_phi_d = 121, Q_D_v_x_d = 122, Q_D_w_x_d = 123, Q_D_v_dd = 124, Q_D_w_dd = 125, Q_D_phi_dd = 126, Q_D_u = 127, Q_D_u_d = 128, Q_D_u_dd = 129, Q_D_theta_G = 130, Q_D_theta_G_d = 131, Q_D_theta_G_dd = 132 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// aero_quasisteady_ordered_restore_all: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: every group of this kernel at once; quasisteady aerodynamic loads, H = Q/2 (Eqns 4.13-4.34, 4.64) (packing: generated/aero_quasisteady_ordered_restore_all.hpp).
+struct aero_quasisteady_ordered_restore_all {
+  static constexpr const char* name = "aero_quasisteady_ordered_restore_all";
+  static constexpr int n_in = 31, n_out = 7, n_jac = 19;
+  static constexpr KernelFn fn = &hhc::kernels::aero_quasisteady_ordered_restore_all;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, psi = 19, x0 = 20, e1 = 21, beta_p = 22, mu = 23, lambda = 24, Rbar = 25, bR = 26, x_A = 27, CD0_a = 28, k_nc = 29, s_rf = 30, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18 };
+    enum : int { P_ya_D_v = 19, P_ya_D_w = 20, P_ya_D_phi = 21, P_ya_D_v_x = 22, P_ya_D_w_x = 23, P_ya_D_v_d = 24, P_ya_D_w_d = 25, P_ya_D_phi_d = 26, P_ya_D_v_x_d = 27, P_ya_D_w_x_d = 28, P_ya_D_v_dd = 29, P_ya_D_w_dd = 30, P_ya_D_phi_dd = 31, P_ya_D_u = 32, P_ya_D_u_d = 33, P_ya_D_u_dd = 34, P_ya_D_theta_G = 35, P_ya_D_theta_G_d = 36, P_ya_D_theta_G_dd = 37 };
+    enum : int { P_za_D_v = 38, P_za_D_w = 39, P_za_D_phi = 40, P_za_D_v_x = 41, P_za_D_w_x = 42, P_za_D_v_d = 43, P_za_D_w_d = 44, P_za_D_phi_d = 45, P_za_D_v_x_d = 46, P_za_D_w_x_d = 47, P_za_D_v_dd = 48, P_za_D_w_dd = 49, P_za_D_phi_dd = 50, P_za_D_u = 51, P_za_D_u_d = 52, P_za_D_u_dd = 53, P_za_D_theta_G = 54, P_za_D_theta_G_d = 55, P_za_D_theta_G_dd = 56 };
+    enum : int { q_xa_D_v = 57, q_xa_D_w = 58, q_xa_D_phi = 59, q_xa_D_v_x = 60, q_xa_D_w_x = 61, q_xa_D_v_d = 62, q_xa_D_w_d = 63, q_xa_D_phi_d = 64, q_xa_D_v_x_d = 65, q_xa_D_w_x_d = 66, q_xa_D_v_dd = 67, q_xa_D_w_dd = 68, q_xa_D_phi_dd = 69, q_xa_D_u = 70, q_xa_D_u_d = 71, q_xa_D_u_dd = 72, q_xa_D_theta_G = 73, q_xa_D_theta_G_d = 74, q_xa_D_theta_G_dd = 75 };
+    enum : int { q_ya_D_v = 76, q_ya_D_w = 77, q_ya_D_phi = 78, q_ya_D_v_x = 79, q_ya_D_w_x = 80, q_ya_D_v_d = 81, q_ya_D_w_d = 82, q_ya_D_phi_d = 83, q_ya_D_v_x_d = 84, q_ya_D_w_x_d = 85, q_ya_D_v_dd = 86, q_ya_D_w_dd = 87, q_ya_D_phi_dd = 88, q_ya_D_u = 89, q_ya_D_u_d = 90, q_ya_D_u_dd = 91, q_ya_D_theta_G = 92, q_ya_D_theta_G_d = 93, q_ya_D_theta_G_dd = 94 };
+    enum : int { q_za_D_v = 95, q_za_D_w = 96, q_za_D_phi = 97, q_za_D_v_x = 98, q_za_D_w_x = 99, q_za_D_v_d = 100, q_za_D_w_d = 101, q_za_D_phi_d = 102, q_za_D_v_x_d = 103, q_za_D_w_x_d = 104, q_za_D_v_dd = 105, q_za_D_w_dd = 106, q_za_D_phi_dd = 107, q_za_D_u = 108, q_za_D_u_d = 109, q_za_D_u_dd = 110, q_za_D_theta_G = 111, q_za_D_theta_G_d = 112, q_za_D_theta_G_dd = 113 };
+    enum : int { Q_D_v = 114, Q_D_w = 115, Q_D_phi = 116, Q_D_v_x = 117, Q_D_w_x = 118, Q_D_v_d = 119, Q_D_w_d = 120, Q_D_phi_d = 121, Q_D_v_x_d = 122, Q_D_w_x_d = 123, Q_D_v_dd = 124, Q_D_w_dd = 125, Q_D_phi_dd = 126, Q_D_u = 127, Q_D_u_d = 128, Q_D_u_dd = 129, Q_D_theta_G = 130, Q_D_theta_G_d = 131, Q_D_theta_G_dd = 132 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// aero_quasisteady_ordered_restore_other: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the dropped terms that no group of this kernel contains; quasisteady aerodynamic loads, H = Q/2 (Eqns 4.13-4.34, 4.64) (packing: generated/aero_quasisteady_ordered_restore_other.hpp).
+struct aero_quasisteady_ordered_restore_other {
+  static constexpr const char* name = "aero_quasisteady_ordered_restore_other";
+  static constexpr int n_in = 31, n_out = 7, n_jac = 19;
+  static constexpr KernelFn fn = &hhc::kernels::aero_quasisteady_ordered_restore_other;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, psi = 19, x0 = 20, e1 = 21, beta_p = 22, mu = 23, lambda = 24, Rbar = 25, bR = 26, x_A = 27, CD0_a = 28, k_nc = 29, s_rf = 30, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xa = 0, P_ya = 1, P_za = 2, q_xa = 3, q_ya = 4, q_za = 5, Q = 6, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, u = 13, u_d = 14, u_dd = 15, theta_G = 16, theta_G_d = 17, theta_G_dd = 18, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xa_D_v = 0, P_xa_D_w = 1, P_xa_D_phi = 2, P_xa_D_v_x = 3, P_xa_D_w_x = 4, P_xa_D_v_d = 5, P_xa_D_w_d = 6, P_xa_D_phi_d = 7, P_xa_D_v_x_d = 8, P_xa_D_w_x_d = 9, P_xa_D_v_dd = 10, P_xa_D_w_dd = 11, P_xa_D_phi_dd = 12, P_xa_D_u = 13, P_xa_D_u_d = 14, P_xa_D_u_dd = 15, P_xa_D_theta_G = 16, P_xa_D_theta_G_d = 17, P_xa_D_theta_G_dd = 18 };
+    enum : int { P_ya_D_v = 19, P_ya_D_w = 20, P_ya_D_phi = 21, P_ya_D_v_x = 22, P_ya_D_w_x = 23, P_ya_D_v_d = 24, P_ya_D_w_d = 25, P_ya_D_phi_d = 26, P_ya_D_v_x_d = 27, P_ya_D_w_x_d = 28, P_ya_D_v_dd = 29, P_ya_D_w_dd = 30, P_ya_D_phi_dd = 31, P_ya_D_u = 32, P_ya_D_u_d = 33, P_ya_D_u_dd = 34, P_ya_D_theta_G = 35, P_ya_D_theta_G_d = 36, P_ya_D_theta_G_dd = 37 };
+    enum : int { P_za_D_v = 38, P_za_D_w = 39, P_za_D_phi = 40, P_za_D_v_x = 41, P_za_D_w_x = 42, P_za_D_v_d = 43, P_za_D_w_d = 44, P_za_D_phi_d = 45, P_za_D_v_x_d = 46, P_za_D_w_x_d = 47, P_za_D_v_dd = 48, P_za_D_w_dd = 49, P_za_D_phi_dd = 50, P_za_D_u = 51, P_za_D_u_d = 52, P_za_D_u_dd = 53, P_za_D_theta_G = 54, P_za_D_theta_G_d = 55, P_za_D_theta_G_dd = 56 };
+    enum : int { q_xa_D_v = 57, q_xa_D_w = 58, q_xa_D_phi = 59, q_xa_D_v_x = 60, q_xa_D_w_x = 61, q_xa_D_v_d = 62, q_xa_D_w_d = 63, q_xa_D_phi_d = 64, q_xa_D_v_x_d = 65, q_xa_D_w_x_d = 66, q_xa_D_v_dd = 67, q_xa_D_w_dd = 68, q_xa_D_phi_dd = 69, q_xa_D_u = 70, q_xa_D_u_d = 71, q_xa_D_u_dd = 72, q_xa_D_theta_G = 73, q_xa_D_theta_G_d = 74, q_xa_D_theta_G_dd = 75 };
+    enum : int { q_ya_D_v = 76, q_ya_D_w = 77, q_ya_D_phi = 78, q_ya_D_v_x = 79, q_ya_D_w_x = 80, q_ya_D_v_d = 81, q_ya_D_w_d = 82, q_ya_D_phi_d = 83, q_ya_D_v_x_d = 84, q_ya_D_w_x_d = 85, q_ya_D_v_dd = 86, q_ya_D_w_dd = 87, q_ya_D_phi_dd = 88, q_ya_D_u = 89, q_ya_D_u_d = 90, q_ya_D_u_dd = 91, q_ya_D_theta_G = 92, q_ya_D_theta_G_d = 93, q_ya_D_theta_G_dd = 94 };
+    enum : int { q_za_D_v = 95, q_za_D_w = 96, q_za_D_phi = 97, q_za_D_v_x = 98, q_za_D_w_x = 99, q_za_D_v_d = 100, q_za_D_w_d = 101, q_za_D_phi_d = 102, q_za_D_v_x_d = 103, q_za_D_w_x_d = 104, q_za_D_v_dd = 105, q_za_D_w_dd = 106, q_za_D_phi_dd = 107, q_za_D_u = 108, q_za_D_u_d = 109, q_za_D_u_dd = 110, q_za_D_theta_G = 111, q_za_D_theta_G_d = 112, q_za_D_theta_G_dd = 113 };
+    enum : int { Q_D_v = 114, Q_D_w = 115, Q_D_phi = 116, Q_D_v_x = 117, Q_D_w_x = 118, Q_D_v_d = 119, Q_D_w_d = 120, Q_D_phi_d = 121, Q_D_v_x_d = 122, Q_D_w_x_d = 123, Q_D_v_dd = 124, Q_D_w_dd = 125, Q_D_phi_dd = 126, Q_D_u = 127, Q_D_u_d = 128, Q_D_u_dd = 129, Q_D_theta_G = 130, Q_D_theta_G_d = 131, Q_D_theta_G_dd = 132 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::psi, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::mu, Symbol::lambda, Symbol::Rbar, Symbol::bR, Symbol::x_A, Symbol::CD0_a, Symbol::k_nc, Symbol::s_rf };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// inertia_ordered_restore_foreshortening: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the axial (foreshortening) displacement u, u*, u** (O(eps^2)); inertia loads by D'Alembert's principle (Eqns 5.1-5.28) (packing: generated/inertia_ordered_restore_foreshortening.hpp).
+struct inertia_ordered_restore_foreshortening {
+  static constexpr const char* name = "inertia_ordered_restore_foreshortening";
+  static constexpr int n_in = 28, n_out = 6, n_jac = 21;
+  static constexpr KernelFn fn = &hhc::kernels::inertia_ordered_restore_foreshortening;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, x0 = 21, e1 = 22, beta_p = 23, m = 24, x_I = 25, I_m2 = 26, I_m3 = 27, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xi = 0, P_yi = 1, P_zi = 2, q_xi = 3, q_yi = 4, q_zi = 5, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xi_D_v = 0, P_xi_D_w = 1, P_xi_D_phi = 2, P_xi_D_v_x = 3, P_xi_D_w_x = 4, P_xi_D_v_d = 5, P_xi_D_w_d = 6, P_xi_D_phi_d = 7, P_xi_D_v_x_d = 8, P_xi_D_w_x_d = 9, P_xi_D_v_dd = 10, P_xi_D_w_dd = 11, P_xi_D_phi_dd = 12, P_xi_D_v_x_dd = 13, P_xi_D_w_x_dd = 14, P_xi_D_u = 15, P_xi_D_u_d = 16, P_xi_D_u_dd = 17, P_xi_D_theta_G = 18, P_xi_D_theta_G_d = 19, P_xi_D_theta_G_dd = 20 };
+    enum : int { P_yi_D_v = 21, P_yi_D_w = 22, P_yi_D_phi = 23, P_yi_D_v_x = 24, P_yi_D_w_x = 25, P_yi_D_v_d = 26, P_yi_D_w_d = 27, P_yi_D_phi_d = 28, P_yi_D_v_x_d = 29, P_yi_D_w_x_d = 30, P_yi_D_v_dd = 31, P_yi_D_w_dd = 32, P_yi_D_phi_dd = 33, P_yi_D_v_x_dd = 34, P_yi_D_w_x_dd = 35, P_yi_D_u = 36, P_yi_D_u_d = 37, P_yi_D_u_dd = 38, P_yi_D_theta_G = 39, P_yi_D_theta_G_d = 40, P_yi_D_theta_G_dd = 41 };
+    enum : int { P_zi_D_v = 42, P_zi_D_w = 43, P_zi_D_phi = 44, P_zi_D_v_x = 45, P_zi_D_w_x = 46, P_zi_D_v_d = 47, P_zi_D_w_d = 48, P_zi_D_phi_d = 49, P_zi_D_v_x_d = 50, P_zi_D_w_x_d = 51, P_zi_D_v_dd = 52, P_zi_D_w_dd = 53, P_zi_D_phi_dd = 54, P_zi_D_v_x_dd = 55, P_zi_D_w_x_dd = 56, P_zi_D_u = 57, P_zi_D_u_d = 58, P_zi_D_u_dd = 59, P_zi_D_theta_G = 60, P_zi_D_theta_G_d = 61, P_zi_D_theta_G_dd = 62 };
+    enum : int { q_xi_D_v = 63, q_xi_D_w = 64, q_xi_D_phi = 65, q_xi_D_v_x = 66, q_xi_D_w_x = 67, q_xi_D_v_d = 68, q_xi_D_w_d = 69, q_xi_D_phi_d = 70, q_xi_D_v_x_d = 71, q_xi_D_w_x_d = 72, q_xi_D_v_dd = 73, q_xi_D_w_dd = 74, q_xi_D_phi_dd = 75, q_xi_D_v_x_dd = 76, q_xi_D_w_x_dd = 77, q_xi_D_u = 78, q_xi_D_u_d = 79, q_xi_D_u_dd = 80, q_xi_D_theta_G = 81, q_xi_D_theta_G_d = 82, q_xi_D_theta_G_dd = 83 };
+    enum : int { q_yi_D_v = 84, q_yi_D_w = 85, q_yi_D_phi = 86, q_yi_D_v_x = 87, q_yi_D_w_x = 88, q_yi_D_v_d = 89, q_yi_D_w_d = 90, q_yi_D_phi_d = 91, q_yi_D_v_x_d = 92, q_yi_D_w_x_d = 93, q_yi_D_v_dd = 94, q_yi_D_w_dd = 95, q_yi_D_phi_dd = 96, q_yi_D_v_x_dd = 97, q_yi_D_w_x_dd = 98, q_yi_D_u = 99, q_yi_D_u_d = 100, q_yi_D_u_dd = 101, q_yi_D_theta_G = 102, q_yi_D_theta_G_d = 103, q_yi_D_theta_G_dd = 104 };
+    enum : int { q_zi_D_v = 105, q_zi_D_w = 106, q_zi_D_phi = 107, q_zi_D_v_x = 108, q_zi_D_w_x = 109, q_zi_D_v_d = 110, q_zi_D_w_d = 111, q_zi_D_phi_d = 112, q_zi_D_v_x_d = 113, q_zi_D_w_x_d = 114, q_zi_D_v_dd = 115, q_zi_D_w_dd = 116, q_zi_D_phi_dd = 117, q_zi_D_v_x_dd = 118, q_zi_D_w_x_dd = 119, q_zi_D_u = 120, q_zi_D_u_d = 121, q_zi_D_u_dd = 122, q_zi_D_theta_G = 123, q_zi_D_theta_G_d = 124, q_zi_D_theta_G_dd = 125 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::m, Symbol::x_I, Symbol::I_m2, Symbol::I_m3 };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// inertia_ordered_restore_cg: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the center-of-mass offset x_I (O(eps^2)); inertia loads by D'Alembert's principle (Eqns 5.1-5.28) (packing: generated/inertia_ordered_restore_cg.hpp).
+struct inertia_ordered_restore_cg {
+  static constexpr const char* name = "inertia_ordered_restore_cg";
+  static constexpr int n_in = 28, n_out = 6, n_jac = 21;
+  static constexpr KernelFn fn = &hhc::kernels::inertia_ordered_restore_cg;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, x0 = 21, e1 = 22, beta_p = 23, m = 24, x_I = 25, I_m2 = 26, I_m3 = 27, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xi = 0, P_yi = 1, P_zi = 2, q_xi = 3, q_yi = 4, q_zi = 5, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xi_D_v = 0, P_xi_D_w = 1, P_xi_D_phi = 2, P_xi_D_v_x = 3, P_xi_D_w_x = 4, P_xi_D_v_d = 5, P_xi_D_w_d = 6, P_xi_D_phi_d = 7, P_xi_D_v_x_d = 8, P_xi_D_w_x_d = 9, P_xi_D_v_dd = 10, P_xi_D_w_dd = 11, P_xi_D_phi_dd = 12, P_xi_D_v_x_dd = 13, P_xi_D_w_x_dd = 14, P_xi_D_u = 15, P_xi_D_u_d = 16, P_xi_D_u_dd = 17, P_xi_D_theta_G = 18, P_xi_D_theta_G_d = 19, P_xi_D_theta_G_dd = 20 };
+    enum : int { P_yi_D_v = 21, P_yi_D_w = 22, P_yi_D_phi = 23, P_yi_D_v_x = 24, P_yi_D_w_x = 25, P_yi_D_v_d = 26, P_yi_D_w_d = 27, P_yi_D_phi_d = 28, P_yi_D_v_x_d = 29, P_yi_D_w_x_d = 30, P_yi_D_v_dd = 31, P_yi_D_w_dd = 32, P_yi_D_phi_dd = 33, P_yi_D_v_x_dd = 34, P_yi_D_w_x_dd = 35, P_yi_D_u = 36, P_yi_D_u_d = 37, P_yi_D_u_dd = 38, P_yi_D_theta_G = 39, P_yi_D_theta_G_d = 40, P_yi_D_theta_G_dd = 41 };
+    enum : int { P_zi_D_v = 42, P_zi_D_w = 43, P_zi_D_phi = 44, P_zi_D_v_x = 45, P_zi_D_w_x = 46, P_zi_D_v_d = 47, P_zi_D_w_d = 48, P_zi_D_phi_d = 49, P_zi_D_v_x_d = 50, P_zi_D_w_x_d = 51, P_zi_D_v_dd = 52, P_zi_D_w_dd = 53, P_zi_D_phi_dd = 54, P_zi_D_v_x_dd = 55, P_zi_D_w_x_dd = 56, P_zi_D_u = 57, P_zi_D_u_d = 58, P_zi_D_u_dd = 59, P_zi_D_theta_G = 60, P_zi_D_theta_G_d = 61, P_zi_D_theta_G_dd = 62 };
+    enum : int { q_xi_D_v = 63, q_xi_D_w = 64, q_xi_D_phi = 65, q_xi_D_v_x = 66, q_xi_D_w_x = 67, q_xi_D_v_d = 68, q_xi_D_w_d = 69, q_xi_D_phi_d = 70, q_xi_D_v_x_d = 71, q_xi_D_w_x_d = 72, q_xi_D_v_dd = 73, q_xi_D_w_dd = 74, q_xi_D_phi_dd = 75, q_xi_D_v_x_dd = 76, q_xi_D_w_x_dd = 77, q_xi_D_u = 78, q_xi_D_u_d = 79, q_xi_D_u_dd = 80, q_xi_D_theta_G = 81, q_xi_D_theta_G_d = 82, q_xi_D_theta_G_dd = 83 };
+    enum : int { q_yi_D_v = 84, q_yi_D_w = 85, q_yi_D_phi = 86, q_yi_D_v_x = 87, q_yi_D_w_x = 88, q_yi_D_v_d = 89, q_yi_D_w_d = 90, q_yi_D_phi_d = 91, q_yi_D_v_x_d = 92, q_yi_D_w_x_d = 93, q_yi_D_v_dd = 94, q_yi_D_w_dd = 95, q_yi_D_phi_dd = 96, q_yi_D_v_x_dd = 97, q_yi_D_w_x_dd = 98, q_yi_D_u = 99, q_yi_D_u_d = 100, q_yi_D_u_dd = 101, q_yi_D_theta_G = 102, q_yi_D_theta_G_d = 103, q_yi_D_theta_G_dd = 104 };
+    enum : int { q_zi_D_v = 105, q_zi_D_w = 106, q_zi_D_phi = 107, q_zi_D_v_x = 108, q_zi_D_w_x = 109, q_zi_D_v_d = 110, q_zi_D_w_d = 111, q_zi_D_phi_d = 112, q_zi_D_v_x_d = 113, q_zi_D_w_x_d = 114, q_zi_D_v_dd = 115, q_zi_D_w_dd = 116, q_zi_D_phi_dd = 117, q_zi_D_v_x_dd = 118, q_zi_D_w_x_dd = 119, q_zi_D_u = 120, q_zi_D_u_d = 121, q_zi_D_u_dd = 122, q_zi_D_theta_G = 123, q_zi_D_theta_G_d = 124, q_zi_D_theta_G_dd = 125 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::m, Symbol::x_I, Symbol::I_m2, Symbol::I_m3 };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// inertia_ordered_restore_section_inertia: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the section mass moments of inertia I_m2, I_m3 (O(eps^2)); inertia loads by D'Alembert's principle (Eqns 5.1-5.28) (packing: generated/inertia_ordered_restore_section_inertia.hpp).
+struct inertia_ordered_restore_section_inertia {
+  static constexpr const char* name = "inertia_ordered_restore_section_inertia";
+  static constexpr int n_in = 28, n_out = 6, n_jac = 21;
+  static constexpr KernelFn fn = &hhc::kernels::inertia_ordered_restore_section_inertia;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, x0 = 21, e1 = 22, beta_p = 23, m = 24, x_I = 25, I_m2 = 26, I_m3 = 27, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xi = 0, P_yi = 1, P_zi = 2, q_xi = 3, q_yi = 4, q_zi = 5, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xi_D_v = 0, P_xi_D_w = 1, P_xi_D_phi = 2, P_xi_D_v_x = 3, P_xi_D_w_x = 4, P_xi_D_v_d = 5, P_xi_D_w_d = 6, P_xi_D_phi_d = 7, P_xi_D_v_x_d = 8, P_xi_D_w_x_d = 9, P_xi_D_v_dd = 10, P_xi_D_w_dd = 11, P_xi_D_phi_dd = 12, P_xi_D_v_x_dd = 13, P_xi_D_w_x_dd = 14, P_xi_D_u = 15, P_xi_D_u_d = 16, P_xi_D_u_dd = 17, P_xi_D_theta_G = 18, P_xi_D_theta_G_d = 19, P_xi_D_theta_G_dd = 20 };
+    enum : int { P_yi_D_v = 21, P_yi_D_w = 22, P_yi_D_phi = 23, P_yi_D_v_x = 24, P_yi_D_w_x = 25, P_yi_D_v_d = 26, P_yi_D_w_d = 27, P_yi_D_phi_d = 28, P_yi_D_v_x_d = 29, P_yi_D_w_x_d = 30, P_yi_D_v_dd = 31, P_yi_D_w_dd = 32, P_yi_D_phi_dd = 33, P_yi_D_v_x_dd = 34, P_yi_D_w_x_dd = 35, P_yi_D_u = 36, P_yi_D_u_d = 37, P_yi_D_u_dd = 38, P_yi_D_theta_G = 39, P_yi_D_theta_G_d = 40, P_yi_D_theta_G_dd = 41 };
+    enum : int { P_zi_D_v = 42, P_zi_D_w = 43, P_zi_D_phi = 44, P_zi_D_v_x = 45, P_zi_D_w_x = 46, P_zi_D_v_d = 47, P_zi_D_w_d = 48, P_zi_D_phi_d = 49, P_zi_D_v_x_d = 50, P_zi_D_w_x_d = 51, P_zi_D_v_dd = 52, P_zi_D_w_dd = 53, P_zi_D_phi_dd = 54, P_zi_D_v_x_dd = 55, P_zi_D_w_x_dd = 56, P_zi_D_u = 57, P_zi_D_u_d = 58, P_zi_D_u_dd = 59, P_zi_D_theta_G = 60, P_zi_D_theta_G_d = 61, P_zi_D_theta_G_dd = 62 };
+    enum : int { q_xi_D_v = 63, q_xi_D_w = 64, q_xi_D_phi = 65, q_xi_D_v_x = 66, q_xi_D_w_x = 67, q_xi_D_v_d = 68, q_xi_D_w_d = 69, q_xi_D_phi_d = 70, q_xi_D_v_x_d = 71, q_xi_D_w_x_d = 72, q_xi_D_v_dd = 73, q_xi_D_w_dd = 74, q_xi_D_phi_dd = 75, q_xi_D_v_x_dd = 76, q_xi_D_w_x_dd = 77, q_xi_D_u = 78, q_xi_D_u_d = 79, q_xi_D_u_dd = 80, q_xi_D_theta_G = 81, q_xi_D_theta_G_d = 82, q_xi_D_theta_G_dd = 83 };
+    enum : int { q_yi_D_v = 84, q_yi_D_w = 85, q_yi_D_phi = 86, q_yi_D_v_x = 87, q_yi_D_w_x = 88, q_yi_D_v_d = 89, q_yi_D_w_d = 90, q_yi_D_phi_d = 91, q_yi_D_v_x_d = 92, q_yi_D_w_x_d = 93, q_yi_D_v_dd = 94, q_yi_D_w_dd = 95, q_yi_D_phi_dd = 96, q_yi_D_v_x_dd = 97, q_yi_D_w_x_dd = 98, q_yi_D_u = 99, q_yi_D_u_d = 100, q_yi_D_u_dd = 101, q_yi_D_theta_G = 102, q_yi_D_theta_G_d = 103, q_yi_D_theta_G_dd = 104 };
+    enum : int { q_zi_D_v = 105, q_zi_D_w = 106, q_zi_D_phi = 107, q_zi_D_v_x = 108, q_zi_D_w_x = 109, q_zi_D_v_d = 110, q_zi_D_w_d = 111, q_zi_D_phi_d = 112, q_zi_D_v_x_d = 113, q_zi_D_w_x_d = 114, q_zi_D_v_dd = 115, q_zi_D_w_dd = 116, q_zi_D_phi_dd = 117, q_zi_D_v_x_dd = 118, q_zi_D_w_x_dd = 119, q_zi_D_u = 120, q_zi_D_u_d = 121, q_zi_D_u_dd = 122, q_zi_D_theta_G = 123, q_zi_D_theta_G_d = 124, q_zi_D_theta_G_dd = 125 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::m, Symbol::x_I, Symbol::I_m2, Symbol::I_m3 };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// inertia_ordered_restore_pitch_trig: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: sin, cos theta_G beyond theta_G, 1 (the pitch angle's trigonometry); inertia loads by D'Alembert's principle (Eqns 5.1-5.28) (packing: generated/inertia_ordered_restore_pitch_trig.hpp).
+struct inertia_ordered_restore_pitch_trig {
+  static constexpr const char* name = "inertia_ordered_restore_pitch_trig";
+  static constexpr int n_in = 28, n_out = 6, n_jac = 21;
+  static constexpr KernelFn fn = &hhc::kernels::inertia_ordered_restore_pitch_trig;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, x0 = 21, e1 = 22, beta_p = 23, m = 24, x_I = 25, I_m2 = 26, I_m3 = 27, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xi = 0, P_yi = 1, P_zi = 2, q_xi = 3, q_yi = 4, q_zi = 5, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xi_D_v = 0, P_xi_D_w = 1, P_xi_D_phi = 2, P_xi_D_v_x = 3, P_xi_D_w_x = 4, P_xi_D_v_d = 5, P_xi_D_w_d = 6, P_xi_D_phi_d = 7, P_xi_D_v_x_d = 8, P_xi_D_w_x_d = 9, P_xi_D_v_dd = 10, P_xi_D_w_dd = 11, P_xi_D_phi_dd = 12, P_xi_D_v_x_dd = 13, P_xi_D_w_x_dd = 14, P_xi_D_u = 15, P_xi_D_u_d = 16, P_xi_D_u_dd = 17, P_xi_D_theta_G = 18, P_xi_D_theta_G_d = 19, P_xi_D_theta_G_dd = 20 };
+    enum : int { P_yi_D_v = 21, P_yi_D_w = 22, P_yi_D_phi = 23, P_yi_D_v_x = 24, P_yi_D_w_x = 25, P_yi_D_v_d = 26, P_yi_D_w_d = 27, P_yi_D_phi_d = 28, P_yi_D_v_x_d = 29, P_yi_D_w_x_d = 30, P_yi_D_v_dd = 31, P_yi_D_w_dd = 32, P_yi_D_phi_dd = 33, P_yi_D_v_x_dd = 34, P_yi_D_w_x_dd = 35, P_yi_D_u = 36, P_yi_D_u_d = 37, P_yi_D_u_dd = 38, P_yi_D_theta_G = 39, P_yi_D_theta_G_d = 40, P_yi_D_theta_G_dd = 41 };
+    enum : int { P_zi_D_v = 42, P_zi_D_w = 43, P_zi_D_phi = 44, P_zi_D_v_x = 45, P_zi_D_w_x = 46, P_zi_D_v_d = 47, P_zi_D_w_d = 48, P_zi_D_phi_d = 49, P_zi_D_v_x_d = 50, P_zi_D_w_x_d = 51, P_zi_D_v_dd = 52, P_zi_D_w_dd = 53, P_zi_D_phi_dd = 54, P_zi_D_v_x_dd = 55, P_zi_D_w_x_dd = 56, P_zi_D_u = 57, P_zi_D_u_d = 58, P_zi_D_u_dd = 59, P_zi_D_theta_G = 60, P_zi_D_theta_G_d = 61, P_zi_D_theta_G_dd = 62 };
+    enum : int { q_xi_D_v = 63, q_xi_D_w = 64, q_xi_D_phi = 65, q_xi_D_v_x = 66, q_xi_D_w_x = 67, q_xi_D_v_d = 68, q_xi_D_w_d = 69, q_xi_D_phi_d = 70, q_xi_D_v_x_d = 71, q_xi_D_w_x_d = 72, q_xi_D_v_dd = 73, q_xi_D_w_dd = 74, q_xi_D_phi_dd = 75, q_xi_D_v_x_dd = 76, q_xi_D_w_x_dd = 77, q_xi_D_u = 78, q_xi_D_u_d = 79, q_xi_D_u_dd = 80, q_xi_D_theta_G = 81, q_xi_D_theta_G_d = 82, q_xi_D_theta_G_dd = 83 };
+    enum : int { q_yi_D_v = 84, q_yi_D_w = 85, q_yi_D_phi = 86, q_yi_D_v_x = 87, q_yi_D_w_x = 88, q_yi_D_v_d = 89, q_yi_D_w_d = 90, q_yi_D_phi_d = 91, q_yi_D_v_x_d = 92, q_yi_D_w_x_d = 93, q_yi_D_v_dd = 94, q_yi_D_w_dd = 95, q_yi_D_phi_dd = 96, q_yi_D_v_x_dd = 97, q_yi_D_w_x_dd = 98, q_yi_D_u = 99, q_yi_D_u_d = 100, q_yi_D_u_dd = 101, q_yi_D_theta_G = 102, q_yi_D_theta_G_d = 103, q_yi_D_theta_G_dd = 104 };
+    enum : int { q_zi_D_v = 105, q_zi_D_w = 106, q_zi_D_phi = 107, q_zi_D_v_x = 108, q_zi_D_w_x = 109, q_zi_D_v_d = 110, q_zi_D_w_d = 111, q_zi_D_phi_d = 112, q_zi_D_v_x_d = 113, q_zi_D_w_x_d = 114, q_zi_D_v_dd = 115, q_zi_D_w_dd = 116, q_zi_D_phi_dd = 117, q_zi_D_v_x_dd = 118, q_zi_D_w_x_dd = 119, q_zi_D_u = 120, q_zi_D_u_d = 121, q_zi_D_u_dd = 122, q_zi_D_theta_G = 123, q_zi_D_theta_G_d = 124, q_zi_D_theta_G_dd = 125 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::m, Symbol::x_I, Symbol::I_m2, Symbol::I_m3 };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// inertia_ordered_restore_all: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: every group of this kernel at once; inertia loads by D'Alembert's principle (Eqns 5.1-5.28) (packing: generated/inertia_ordered_restore_all.hpp).
+struct inertia_ordered_restore_all {
+  static constexpr const char* name = "inertia_ordered_restore_all";
+  static constexpr int n_in = 28, n_out = 6, n_jac = 21;
+  static constexpr KernelFn fn = &hhc::kernels::inertia_ordered_restore_all;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, x0 = 21, e1 = 22, beta_p = 23, m = 24, x_I = 25, I_m2 = 26, I_m3 = 27, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xi = 0, P_yi = 1, P_zi = 2, q_xi = 3, q_yi = 4, q_zi = 5, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xi_D_v = 0, P_xi_D_w = 1, P_xi_D_phi = 2, P_xi_D_v_x = 3, P_xi_D_w_x = 4, P_xi_D_v_d = 5, P_xi_D_w_d = 6, P_xi_D_phi_d = 7, P_xi_D_v_x_d = 8, P_xi_D_w_x_d = 9, P_xi_D_v_dd = 10, P_xi_D_w_dd = 11, P_xi_D_phi_dd = 12, P_xi_D_v_x_dd = 13, P_xi_D_w_x_dd = 14, P_xi_D_u = 15, P_xi_D_u_d = 16, P_xi_D_u_dd = 17, P_xi_D_theta_G = 18, P_xi_D_theta_G_d = 19, P_xi_D_theta_G_dd = 20 };
+    enum : int { P_yi_D_v = 21, P_yi_D_w = 22, P_yi_D_phi = 23, P_yi_D_v_x = 24, P_yi_D_w_x = 25, P_yi_D_v_d = 26, P_yi_D_w_d = 27, P_yi_D_phi_d = 28, P_yi_D_v_x_d = 29, P_yi_D_w_x_d = 30, P_yi_D_v_dd = 31, P_yi_D_w_dd = 32, P_yi_D_phi_dd = 33, P_yi_D_v_x_dd = 34, P_yi_D_w_x_dd = 35, P_yi_D_u = 36, P_yi_D_u_d = 37, P_yi_D_u_dd = 38, P_yi_D_theta_G = 39, P_yi_D_theta_G_d = 40, P_yi_D_theta_G_dd = 41 };
+    enum : int { P_zi_D_v = 42, P_zi_D_w = 43, P_zi_D_phi = 44, P_zi_D_v_x = 45, P_zi_D_w_x = 46, P_zi_D_v_d = 47, P_zi_D_w_d = 48, P_zi_D_phi_d = 49, P_zi_D_v_x_d = 50, P_zi_D_w_x_d = 51, P_zi_D_v_dd = 52, P_zi_D_w_dd = 53, P_zi_D_phi_dd = 54, P_zi_D_v_x_dd = 55, P_zi_D_w_x_dd = 56, P_zi_D_u = 57, P_zi_D_u_d = 58, P_zi_D_u_dd = 59, P_zi_D_theta_G = 60, P_zi_D_theta_G_d = 61, P_zi_D_theta_G_dd = 62 };
+    enum : int { q_xi_D_v = 63, q_xi_D_w = 64, q_xi_D_phi = 65, q_xi_D_v_x = 66, q_xi_D_w_x = 67, q_xi_D_v_d = 68, q_xi_D_w_d = 69, q_xi_D_phi_d = 70, q_xi_D_v_x_d = 71, q_xi_D_w_x_d = 72, q_xi_D_v_dd = 73, q_xi_D_w_dd = 74, q_xi_D_phi_dd = 75, q_xi_D_v_x_dd = 76, q_xi_D_w_x_dd = 77, q_xi_D_u = 78, q_xi_D_u_d = 79, q_xi_D_u_dd = 80, q_xi_D_theta_G = 81, q_xi_D_theta_G_d = 82, q_xi_D_theta_G_dd = 83 };
+    enum : int { q_yi_D_v = 84, q_yi_D_w = 85, q_yi_D_phi = 86, q_yi_D_v_x = 87, q_yi_D_w_x = 88, q_yi_D_v_d = 89, q_yi_D_w_d = 90, q_yi_D_phi_d = 91, q_yi_D_v_x_d = 92, q_yi_D_w_x_d = 93, q_yi_D_v_dd = 94, q_yi_D_w_dd = 95, q_yi_D_phi_dd = 96, q_yi_D_v_x_dd = 97, q_yi_D_w_x_dd = 98, q_yi_D_u = 99, q_yi_D_u_d = 100, q_yi_D_u_dd = 101, q_yi_D_theta_G = 102, q_yi_D_theta_G_d = 103, q_yi_D_theta_G_dd = 104 };
+    enum : int { q_zi_D_v = 105, q_zi_D_w = 106, q_zi_D_phi = 107, q_zi_D_v_x = 108, q_zi_D_w_x = 109, q_zi_D_v_d = 110, q_zi_D_w_d = 111, q_zi_D_phi_d = 112, q_zi_D_v_x_d = 113, q_zi_D_w_x_d = 114, q_zi_D_v_dd = 115, q_zi_D_w_dd = 116, q_zi_D_phi_dd = 117, q_zi_D_v_x_dd = 118, q_zi_D_w_x_dd = 119, q_zi_D_u = 120, q_zi_D_u_d = 121, q_zi_D_u_dd = 122, q_zi_D_theta_G = 123, q_zi_D_theta_G_d = 124, q_zi_D_theta_G_dd = 125 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::m, Symbol::x_I, Symbol::I_m2, Symbol::I_m3 };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
+// inertia_ordered_restore_other: ordered (consistent), dropped terms restored (docs/ordering.md 6.5) of: the dropped terms that no group of this kernel contains; inertia loads by D'Alembert's principle (Eqns 5.1-5.28) (packing: generated/inertia_ordered_restore_other.hpp).
+struct inertia_ordered_restore_other {
+  static constexpr const char* name = "inertia_ordered_restore_other";
+  static constexpr int n_in = 28, n_out = 6, n_jac = 21;
+  static constexpr KernelFn fn = &hhc::kernels::inertia_ordered_restore_other;
+  struct In {  // in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, x0 = 21, e1 = 22, beta_p = 23, m = 24, x_I = 25, I_m2 = 26, I_m3 = 27, };
+  };
+  struct Out {  // out[Out::o]
+    enum : int { P_xi = 0, P_yi = 1, P_zi = 2, q_xi = 3, q_yi = 4, q_zi = 5, };
+  };
+  struct Col {  // jac[i * n_jac + Col::x] = d out[i] / d in[In::x]
+    enum : int { v = 0, w = 1, phi = 2, v_x = 3, w_x = 4, v_d = 5, w_d = 6, phi_d = 7, v_x_d = 8, w_x_d = 9, v_dd = 10, w_dd = 11, phi_dd = 12, v_x_dd = 13, w_x_dd = 14, u = 15, u_d = 16, u_dd = 17, theta_G = 18, theta_G_d = 19, theta_G_dd = 20, };
+  };
+  struct Jac {  // jac[Jac::o_D_x] = d out[Out::o] / d in[In::x]
+    enum : int { P_xi_D_v = 0, P_xi_D_w = 1, P_xi_D_phi = 2, P_xi_D_v_x = 3, P_xi_D_w_x = 4, P_xi_D_v_d = 5, P_xi_D_w_d = 6, P_xi_D_phi_d = 7, P_xi_D_v_x_d = 8, P_xi_D_w_x_d = 9, P_xi_D_v_dd = 10, P_xi_D_w_dd = 11, P_xi_D_phi_dd = 12, P_xi_D_v_x_dd = 13, P_xi_D_w_x_dd = 14, P_xi_D_u = 15, P_xi_D_u_d = 16, P_xi_D_u_dd = 17, P_xi_D_theta_G = 18, P_xi_D_theta_G_d = 19, P_xi_D_theta_G_dd = 20 };
+    enum : int { P_yi_D_v = 21, P_yi_D_w = 22, P_yi_D_phi = 23, P_yi_D_v_x = 24, P_yi_D_w_x = 25, P_yi_D_v_d = 26, P_yi_D_w_d = 27, P_yi_D_phi_d = 28, P_yi_D_v_x_d = 29, P_yi_D_w_x_d = 30, P_yi_D_v_dd = 31, P_yi_D_w_dd = 32, P_yi_D_phi_dd = 33, P_yi_D_v_x_dd = 34, P_yi_D_w_x_dd = 35, P_yi_D_u = 36, P_yi_D_u_d = 37, P_yi_D_u_dd = 38, P_yi_D_theta_G = 39, P_yi_D_theta_G_d = 40, P_yi_D_theta_G_dd = 41 };
+    enum : int { P_zi_D_v = 42, P_zi_D_w = 43, P_zi_D_phi = 44, P_zi_D_v_x = 45, P_zi_D_w_x = 46, P_zi_D_v_d = 47, P_zi_D_w_d = 48, P_zi_D_phi_d = 49, P_zi_D_v_x_d = 50, P_zi_D_w_x_d = 51, P_zi_D_v_dd = 52, P_zi_D_w_dd = 53, P_zi_D_phi_dd = 54, P_zi_D_v_x_dd = 55, P_zi_D_w_x_dd = 56, P_zi_D_u = 57, P_zi_D_u_d = 58, P_zi_D_u_dd = 59, P_zi_D_theta_G = 60, P_zi_D_theta_G_d = 61, P_zi_D_theta_G_dd = 62 };
+    enum : int { q_xi_D_v = 63, q_xi_D_w = 64, q_xi_D_phi = 65, q_xi_D_v_x = 66, q_xi_D_w_x = 67, q_xi_D_v_d = 68, q_xi_D_w_d = 69, q_xi_D_phi_d = 70, q_xi_D_v_x_d = 71, q_xi_D_w_x_d = 72, q_xi_D_v_dd = 73, q_xi_D_w_dd = 74, q_xi_D_phi_dd = 75, q_xi_D_v_x_dd = 76, q_xi_D_w_x_dd = 77, q_xi_D_u = 78, q_xi_D_u_d = 79, q_xi_D_u_dd = 80, q_xi_D_theta_G = 81, q_xi_D_theta_G_d = 82, q_xi_D_theta_G_dd = 83 };
+    enum : int { q_yi_D_v = 84, q_yi_D_w = 85, q_yi_D_phi = 86, q_yi_D_v_x = 87, q_yi_D_w_x = 88, q_yi_D_v_d = 89, q_yi_D_w_d = 90, q_yi_D_phi_d = 91, q_yi_D_v_x_d = 92, q_yi_D_w_x_d = 93, q_yi_D_v_dd = 94, q_yi_D_w_dd = 95, q_yi_D_phi_dd = 96, q_yi_D_v_x_dd = 97, q_yi_D_w_x_dd = 98, q_yi_D_u = 99, q_yi_D_u_d = 100, q_yi_D_u_dd = 101, q_yi_D_theta_G = 102, q_yi_D_theta_G_d = 103, q_yi_D_theta_G_dd = 104 };
+    enum : int { q_zi_D_v = 105, q_zi_D_w = 106, q_zi_D_phi = 107, q_zi_D_v_x = 108, q_zi_D_w_x = 109, q_zi_D_v_d = 110, q_zi_D_w_d = 111, q_zi_D_phi_d = 112, q_zi_D_v_x_d = 113, q_zi_D_w_x_d = 114, q_zi_D_v_dd = 115, q_zi_D_w_dd = 116, q_zi_D_phi_dd = 117, q_zi_D_v_x_dd = 118, q_zi_D_w_x_dd = 119, q_zi_D_u = 120, q_zi_D_u_d = 121, q_zi_D_u_dd = 122, q_zi_D_theta_G = 123, q_zi_D_theta_G_d = 124, q_zi_D_theta_G_dd = 125 };
+  };
+  static constexpr std::array<Symbol, n_in> in_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd, Symbol::x0, Symbol::e1, Symbol::beta_p, Symbol::m, Symbol::x_I, Symbol::I_m2, Symbol::I_m3 };
+  static constexpr std::array<Symbol, n_jac> col_symbols = { Symbol::v, Symbol::w, Symbol::phi, Symbol::v_x, Symbol::w_x, Symbol::v_d, Symbol::w_d, Symbol::phi_d, Symbol::v_x_d, Symbol::w_x_d, Symbol::v_dd, Symbol::w_dd, Symbol::phi_dd, Symbol::v_x_dd, Symbol::w_x_dd, Symbol::u, Symbol::u_d, Symbol::u_dd, Symbol::theta_G, Symbol::theta_G_d, Symbol::theta_G_dd };
+};
+
 }  // namespace hhc::kernels::spec

@@ -77,6 +77,21 @@ ATTRIBUTION = [
     ("ordered-report", "inertia-ordered-report", "aerodynamic loads exact (inertia report-ordered)"),
     ("ordered-report", "aero-ordered-report", "inertia loads exact (aero report-ordered)"),
     ("ordered-report", "ordered", "the report's steps replaced by the consistent rule"),
+    # The restore kernels (docs/ordering.md 6.5): the consistent ordered kernels with one group of
+    # their dropped terms exact (`--loads ordered+GROUP`).
+    ("ordered", "ordered+foreshortening", "inertia: foreshortening u, u*, u** exact"),
+    ("ordered", "ordered+cg", "inertia: c.g. offset x_I exact"),
+    ("ordered", "ordered+section-inertia", "inertia: section inertia I_m2, I_m3 exact"),
+    ("ordered", "ordered+pitch-trig", "inertia: sin, cos theta_G exact"),
+    ("ordered", "ordered+inertia-all", "inertia: the four groups exact"),
+    ("ordered", "ordered+inertia-other", "inertia: the dropped terms of no group exact"),
+    ("ordered", "ordered+drag", "aero: drag C_d0 exact"),
+    ("ordered", "ordered+apparent-mass", "aero: apparent mass (k_nc) exact"),
+    ("ordered", "ordered+incidence-trig", "aero: sin, cos (theta_G + phi) exact"),
+    ("ordered", "ordered+torsion-trig", "aero: sin, cos phi of 4.13 exact"),
+    ("ordered", "ordered+aero-all", "aero: the four groups exact"),
+    ("ordered", "ordered+aero-other", "aero: the dropped terms of no group exact"),
+    ("ordered", "ordered+all", "all eight groups exact (inertia-all and aero-all)"),
 ]
 MEASURES = [
     ("Z", "N_b/rev shear vector", lambda d: d["Z_relative"]),

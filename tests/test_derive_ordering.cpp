@@ -4,6 +4,10 @@
 // programs' contract (same packing as their implicit kernels).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
+#include <random>
+
 #include "hhc_derive/model.hpp"
 #include "hhc_derive/ordering.hpp"
 #include "hhc_derive/registry.hpp"
@@ -208,4 +212,63 @@ TEST(DeriveOrdering, SignStageOfTheConsistentAeroKernelHasZeroGradient) {
     for (auto it = st.expr.preorder_begin(); it != st.expr.preorder_end(); ++it)
       derivatives_of_functions += GiNaC::is_a<GiNaC::fderivative>(*it) ? 1 : 0;
   EXPECT_EQ(derivatives_of_functions, 0);
+}
+
+// The restore kernels (docs/ordering.md 6.5): restore_all + restore_other - ordered = implicit (the
+// groups and "other" partition the dropped terms, and K(1) is the consistent ordered kernel), and
+// a restore kernel equals the ordered kernel where its group vanishes (its symbols zero, or the
+// angle of its trigonometric group zero), and differs from it elsewhere. GiNaC at 30 digits.
+TEST(DeriveOrdering, RestoreKernelsPartitionTheDroppedTerms) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.05, 0.3);
+  // The inputs that make each group vanish.
+  const std::map<std::string, std::vector<std::string>> zero_of = {
+      {"foreshortening", {"u", "u_d", "u_dd"}}, {"cg", {"x_I"}}, {"section_inertia", {"I_m2", "I_m3"}},
+      {"pitch_trig", {"theta_G"}}, {"drag", {"CD0_a"}}, {"apparent_mass", {"k_nc"}},
+      {"incidence_trig", {"theta_G", "phi"}}, {"torsion_trig", {"phi"}}};
+  int n_kernels = 0;
+  for (const char* base : {"inertia", "aero_unsteady", "aero_quasisteady"}) {
+    const Program imp = base == std::string("inertia") ? inertia_program() : aero_program(base);
+    const Program ord = consistent_ordered_program(imp);
+    const auto restored = restored_ordered_programs(imp);
+    ASSERT_EQ(restored.size(), restore_groups(base).size()) << base;
+    const Program *all = nullptr, *other = nullptr;
+    for (const auto& r : restored) {
+      EXPECT_EQ(r.inputs, imp.inputs) << r.name;
+      EXPECT_EQ(r.jac_inputs, imp.jac_inputs) << r.name;
+      if (r.name == imp.name + "_ordered_restore_all") all = &r;
+      if (r.name == imp.name + "_ordered_restore_other") other = &r;
+    }
+    ASSERT_TRUE(all && other) << base;
+    for (int trial = 0; trial < 3; ++trial) {
+      std::vector<double> x(imp.inputs.size());
+      for (auto& xi : x) xi = U(rng);
+      const auto fi = evaluate(imp, nullptr, x, 30, nullptr);
+      const auto fo = evaluate(ord, nullptr, x, 30, nullptr);
+      const auto fa = evaluate(*all, nullptr, x, 30, nullptr);
+      const auto fr = evaluate(*other, nullptr, x, 30, nullptr);
+      for (std::size_t o = 0; o < fi.size(); ++o) {
+        const double sum = (fa[o] + fr[o] - fo[o]).to_double(), ref = fi[o].to_double();
+        EXPECT_NEAR(sum, ref, 1e-20 * (1.0 + std::fabs(ref))) << base << " " << imp.outputs[o].name;
+      }
+      for (const auto& r : restored) {
+        const std::string g = r.name.substr(imp.name.size() + std::string("_ordered_restore_").size());
+        const auto z = zero_of.find(g);
+        if (z == zero_of.end()) continue;
+        ++n_kernels;
+        const auto fg = evaluate(r, nullptr, x, 30, nullptr);
+        double moved = 0.0;
+        for (std::size_t o = 0; o < fg.size(); ++o) moved = std::max(moved, std::fabs((fg[o] - fo[o]).to_double()));
+        EXPECT_GT(moved, 1e-12) << r.name << ": restores nothing at a generic state";
+        std::vector<double> x0 = x;
+        for (const auto& n : z->second) x0[static_cast<std::size_t>(imp.input_index(n))] = 0.0;
+        const auto fg0 = evaluate(r, nullptr, x0, 30, nullptr);
+        const auto fo0 = evaluate(ord, nullptr, x0, 30, nullptr);
+        for (std::size_t o = 0; o < fg0.size(); ++o)
+          EXPECT_NEAR(fg0[o].to_double(), fo0[o].to_double(), 1e-20 * (1.0 + std::fabs(fo0[o].to_double())))
+              << r.name << " " << imp.outputs[o].name << ": differs from ordered where the group vanishes";
+      }
+    }
+  }
+  EXPECT_EQ(n_kernels, 3 * (4 + 4 + 4));  // 3 states x (4 inertia + 2 x 4 aerodynamic groups)
 }

@@ -233,3 +233,56 @@ TEST(ResponseModel, LinearizationEqualsFiniteElementMatrices) {
   EXPECT_LT(dm2, dm1 / 50);
   EXPECT_LT(dk2, dk1 / 50 + 1e-12);
 }
+
+// The restore kernels of docs/ordering.md 6.5 through the blade model (residual and its Jacobians,
+// both aerodynamic models): restore all + restore other - ordered = implicit, both families at once
+// (the residual is linear in the section loads); soft_inplane has x_I = 0, so restoring the c.g.
+// offset changes nothing, while restoring the foreshortening does; restores are refused where the
+// family's loads are not ordered.
+TEST(ResponseModel, RestoreKernelsPartitionTheOrderedDifference) {
+  const double th0 = 8 * kDeg;
+  auto s = test_util::setup_from_file(kSoft, th0);
+  Controls c;
+  c.mu = 0.3, c.theta0 = th0, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
+  for (const AeroModel aero : {AeroModel::quasisteady, AeroModel::unsteady}) {
+    auto eval = [&](const std::string& formulation, InertiaRestore ir, AeroRestore ar) {
+      ModelOptions mo;
+      mo.aero = aero;
+      if (!formulation.empty()) apply_formulation(formulation, mo);
+      if (ir != InertiaRestore::none) mo.inertia_restore = ir;
+      if (ar != AeroRestore::none) mo.aero_restore = ar;
+      const auto mm = s.model(mo);
+      const int m = mm.model->modes();
+      Eigen::VectorXd y(m), yd(m), ydd(m);
+      for (int k = 0; k < m; ++k) y(k) = 0.02 * std::sin(1.0 + k), yd(k) = 0.01 * std::cos(2.0 + k), ydd(k) = 0.01 * std::sin(3.0 * k);
+      std::vector<double> H(mm.model->stations().size(), 0.03);
+      Evaluation ev;
+      mm.model->evaluate(y, yd, ydd, 2.0, c, H, true, ev);
+      return ev;
+    };
+    const auto imp = eval("implicit", InertiaRestore::none, AeroRestore::none);
+    const auto ord = eval("ordered", InertiaRestore::none, AeroRestore::none);
+    const auto all = eval("ordered+all", InertiaRestore::none, AeroRestore::none);
+    const auto oth = eval("ordered", InertiaRestore::other, AeroRestore::other);
+    const auto cg = eval("ordered+cg", InertiaRestore::none, AeroRestore::none);
+    const auto fsh = eval("ordered+foreshortening", InertiaRestore::none, AeroRestore::none);
+    const double scale = imp.R.cwiseAbs().maxCoeff();
+    ASSERT_GT((ord.R - imp.R).cwiseAbs().maxCoeff(), 1e-6 * scale);  // the formulations do differ
+    EXPECT_LT((all.R + oth.R - ord.R - imp.R).cwiseAbs().maxCoeff(), 1e-13 * scale);
+    for (Eigen::MatrixXd Evaluation::*J : {&Evaluation::R_y, &Evaluation::R_yd, &Evaluation::R_ydd}) {
+      const double js = (imp.*J).cwiseAbs().maxCoeff();
+      EXPECT_LT(((all.*J) + (oth.*J) - (ord.*J) - (imp.*J)).cwiseAbs().maxCoeff(), 1e-12 * js);
+    }
+    EXPECT_LT((cg.R - ord.R).cwiseAbs().maxCoeff(), 1e-14 * scale);
+    EXPECT_GT((fsh.R - ord.R).cwiseAbs().maxCoeff(), 1e-9 * scale);
+  }
+  ModelOptions bad;
+  bad.loads = LoadsVariant::implicit;
+  bad.inertia_restore = InertiaRestore::cg;
+  EXPECT_THROW(s.model(bad), std::invalid_argument);
+  ModelOptions ts;
+  apply_formulation("ordered+drag", ts);
+  ts.aero = AeroModel::typical_section;
+  EXPECT_THROW(s.model(ts), std::invalid_argument);
+  EXPECT_THROW(apply_formulation("ordered+nothing", ts), std::invalid_argument);
+}

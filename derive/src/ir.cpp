@@ -118,6 +118,34 @@ int Graph::make(Op op, std::vector<int> args, double value) {
       if (is_neg(args[0])) return make(op, {strip(args[0])});
       break;
     case Op::Add: {
+      // x + (-x) cancels: distinct GiNaC symbols can lower to one node (the restore kernels' f(1) - f(0),
+      // docs/ordering.md 6.5, share most gradients), and such a pair would make the sign choice
+      // below a tie that GiNaC's run-dependent operand order decides.
+      {
+        auto opposite = [&](int a, int b) {
+          const Node& nb = nodes_[static_cast<std::size_t>(b)];
+          const Node& na = nodes_[static_cast<std::size_t>(a)];
+          return (nb.op == Op::Neg && nb.args[0] == a) || (na.op == Op::Neg && na.args[0] == b);
+        };
+        std::vector<bool> gone(args.size(), false);
+        bool any = false;
+        for (std::size_t i = 0; i < args.size(); ++i) {
+          if (gone[i]) continue;
+          for (std::size_t j = i + 1; j < args.size(); ++j)
+            if (!gone[j] && opposite(args[i], args[j])) {
+              gone[i] = gone[j] = any = true;
+              break;
+            }
+        }
+        if (any) {
+          std::vector<int> kept;
+          for (std::size_t i = 0; i < args.size(); ++i)
+            if (!gone[i]) kept.push_back(args[i]);
+          if (kept.empty()) return constant(0.0);
+          if (kept.size() == 1) return kept[0];
+          return make(Op::Add, kept);
+        }
+      }
       // Leading term: smallest hash of the unsigned term (ties: the node id order is irrelevant
       // because equal hashes mean equal structure up to collisions).
       auto negative = [&](int a) {

@@ -230,6 +230,14 @@ std::vector<Program> all_programs() {
         v.push_back(std::move(r));
         break;
       }
+  // The restore kernels of the attribution (docs/ordering.md 6.5), same packing as their implicit kernels.
+  for (const char* n : {"aero_unsteady", "aero_quasisteady", "inertia"})
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i].name == n) {
+        auto r = restored_ordered_programs(v[i]);
+        for (auto& q : r) v.push_back(std::move(q));
+        break;
+      }
   return v;
 }
 

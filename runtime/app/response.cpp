@@ -54,8 +54,13 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
   s->add_option("--aero", o.aero, "quasisteady | unsteady | typical-section")
       ->check(CLI::IsMember({"quasisteady", "unsteady", "typical-section"}));
   s->add_option("--apparent-mass", o.apparent_mass, "on | off (noncirculatory loads)")->check(CLI::IsMember({"on", "off"}));
-  s->add_option("--loads", o.loads, "implicit | ordered | ordered-report")
-      ->check(CLI::IsMember({"implicit", "ordered", "ordered-report"}));
+  std::vector<std::string> loads = {"implicit", "ordered", "ordered-report"};
+  for (const auto& f : response::formulation_names())
+    if (f.rfind("ordered+", 0) == 0) loads.push_back(f);  // the restore kernels (docs/ordering.md 6.5)
+  s->add_option("--loads", o.loads,
+                "implicit | ordered | ordered-report | ordered+GROUP (ordered with one group of dropped terms "
+                "restored, docs/ordering.md 6.5; quasisteady and unsteady only)")
+      ->check(CLI::IsMember(loads));
   s->add_option("--jacobian", o.jacobian, "analytic | fd")->check(CLI::IsMember({"analytic", "fd"}));
   s->add_option("--linearize", o.linearize,
                 "frozen-H (default: H held, our reading of the report's forward-flight method) | full (the "
@@ -116,6 +121,12 @@ response::ModelOptions model_options(const SimOptions& o) {
   mo.loads = o.loads == "implicit" ? response::LoadsVariant::implicit
              : o.loads == "ordered" ? response::LoadsVariant::ordered
                                     : response::LoadsVariant::ordered_report;
+  if (o.loads.rfind("ordered+", 0) == 0) {
+    response::apply_formulation(o.loads, mo);
+    if (mo.aero_restore != response::AeroRestore::none && mo.aero == response::AeroModel::typical_section)
+      throw InputError("(command line)", "--loads",
+                       "the aerodynamic restore kernels exist for --aero quasisteady and unsteady only");
+  }
   mo.reverse_flow = o.reverse_flow == "4.29" ? response::ReverseFlow::eqn_4_29 : response::ReverseFlow::eqn_4_31;
   mo.axial_displacement = o.axial == "on";
   return mo;

@@ -9,6 +9,10 @@ if(TARGET hhc-verify AND EXISTS /usr/bin/python3)
   add_test(NAME verify_formulations_quick COMMAND /usr/bin/python3
     ${PROJECT_SOURCE_DIR}/tests/scripts/formulations_quick.py $<TARGET_FILE:hhc-verify> ${PROJECT_SOURCE_DIR})
   set_tests_properties(verify_formulations_quick PROPERTIES LABELS "verify" TIMEOUT 1200)
+  # The restore kernels (docs/ordering.md 6.5) end to end: ordered+cg = ordered (x_I = 0), ordered+all near implicit.
+  add_test(NAME verify_formulations_restore COMMAND /usr/bin/python3
+    ${PROJECT_SOURCE_DIR}/tests/scripts/formulations_restore.py $<TARGET_FILE:hhc-verify> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(verify_formulations_restore PROPERTIES LABELS "verify" TIMEOUT 1200)
   add_test(NAME verify_formulations_long COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/formulations_study.py
     --bin $<TARGET_FILE_DIR:hhc-verify> --out ${CMAKE_CURRENT_BINARY_DIR}/formulations_long --no-plots)
   set_tests_properties(verify_formulations_long PROPERTIES LABELS "long" TIMEOUT 7200)

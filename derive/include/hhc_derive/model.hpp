@@ -48,7 +48,8 @@ Kinematics kinematics();
 
 // The kernels (one Program each), in the fixed order of generated/; after the implicit ones, for
 // each of aero_unsteady, aero_quasisteady, aero_typical_section and inertia its ordered variants
-// NAME_ordered and NAME_ordered_report (ordering.hpp, docs/ordering.md).
+// NAME_ordered and NAME_ordered_report (ordering.hpp, docs/ordering.md); then the restore kernels
+// NAME_ordered_restore_GROUP of aero_unsteady, aero_quasisteady and inertia (docs/ordering.md 6.5).
 std::vector<Program> all_programs();
 Program aero_program(const std::string& name);  // aero_unsteady | aero_quasisteady | aero_typical_section
 Program inertia_program();

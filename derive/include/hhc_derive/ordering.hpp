@@ -94,3 +94,28 @@ Program report_ordered_program(const Program& implicit, const OrderingRule& rule
                                std::vector<std::string>* log = nullptr);
 
 }  // namespace hhc::derive
+
+namespace hhc::derive {
+
+// The restore kernels (docs/ordering.md section 6.5): the consistent ordered kernel with one group
+// of its dropped terms restored exactly, for the attribution of the ordered-vs-implicit difference
+// by physical origin. A group is marked in the implicit program by a symbol g of order 0 (x -> g x
+// for the group's symbols, or f(a) -> its small-angle part + g (f(a) - small-angle part) for the
+// trigonometric groups). With f(g) the marked outputs and K(g) the kept part of their series
+// (relative to the leading order of the unmarked outputs, so K(1) is the ordered kernel):
+//   restore GROUP:  K(0) + f(1) - f(0)      (every term of the group exact, every other ordered)
+//   restore "all":  the same with every group of the kernel marked by one g
+//   restore "other": K(1) + f(0) - K(0)     (all groups marked: the dropped terms of no group)
+// so that restore_all + restore_other - ordered = implicit (an identity the tests check).
+struct RestoreGroup {
+  std::string name;         // kernel suffix: NAME_ordered_restore_<name>
+  std::string description;  // what the group's terms are
+};
+// The groups of one implicit kernel (inertia, aero_unsteady, aero_quasisteady; empty for others),
+// in kernel order, "all" and "other" last.
+std::vector<RestoreGroup> restore_groups(const std::string& implicit_name);
+// Every restore kernel of one implicit kernel, in the order of restore_groups (one series
+// expansion shared by all). Same inputs, packing, outputs and Jacobian columns as `implicit`.
+std::vector<Program> restored_ordered_programs(const Program& implicit, std::vector<std::string>* log = nullptr);
+
+}  // namespace hhc::derive

@@ -29,16 +29,53 @@ const char* to_string(LoadsVariant l) {
   return "?";
 }
 
+namespace {
+struct RestoreName {
+  const char* name;
+  InertiaRestore inertia;
+  AeroRestore aero;
+};
+// The ordered+GROUP formulations (docs/ordering.md 6.5).
+const std::vector<RestoreName>& restore_table() {
+  static const std::vector<RestoreName> t = {
+      {"foreshortening", InertiaRestore::foreshortening, AeroRestore::none},
+      {"cg", InertiaRestore::cg, AeroRestore::none},
+      {"section-inertia", InertiaRestore::section_inertia, AeroRestore::none},
+      {"pitch-trig", InertiaRestore::pitch_trig, AeroRestore::none},
+      {"inertia-all", InertiaRestore::all, AeroRestore::none},
+      {"inertia-other", InertiaRestore::other, AeroRestore::none},
+      {"drag", InertiaRestore::none, AeroRestore::drag},
+      {"apparent-mass", InertiaRestore::none, AeroRestore::apparent_mass},
+      {"incidence-trig", InertiaRestore::none, AeroRestore::incidence_trig},
+      {"torsion-trig", InertiaRestore::none, AeroRestore::torsion_trig},
+      {"aero-all", InertiaRestore::none, AeroRestore::all},
+      {"aero-other", InertiaRestore::none, AeroRestore::other},
+      {"all", InertiaRestore::all, AeroRestore::all},
+  };
+  return t;
+}
+}  // namespace
+
 std::vector<std::string> formulation_names() {
   std::vector<std::string> n = {"implicit",        "ordered",          "ordered-report",
                                 "aero-ordered",    "aero-ordered-report", "inertia-ordered",
                                 "inertia-ordered-report"};
+  for (const auto& [g, i, a] : restore_table()) n.push_back(std::string("ordered+") + g);
   return n;
 }
 
 void apply_formulation(const std::string& name, ModelOptions& mo) {
   mo.aero_loads.reset();
   mo.inertia_loads.reset();
+  mo.inertia_restore = InertiaRestore::none;
+  mo.aero_restore = AeroRestore::none;
+  for (const auto& r : restore_table())
+    if (name == std::string("ordered+") + r.name) {
+      mo.loads = LoadsVariant::ordered;
+      mo.inertia_restore = r.inertia;
+      mo.aero_restore = r.aero;
+      return;
+    }
   if (name == "implicit") mo.loads = LoadsVariant::implicit;
   else if (name == "ordered") mo.loads = LoadsVariant::ordered;
   else if (name == "ordered-report") mo.loads = LoadsVariant::ordered_report;
@@ -200,10 +237,71 @@ static_assert(aero_layout<ks::aero_unsteady>() && aero_layout<ks::aero_unsteady_
 static_assert(inertia_layout<ks::inertia>() && inertia_layout<ks::inertia_ordered>() &&
                   inertia_layout<ks::inertia_ordered_report>(),
               "inertia kernels: out = [P_xi, P_yi, P_zi, q_xi, q_yi, q_zi]");
+template <class... K>
+constexpr bool all_aero_layout() { return (aero_layout<K>() && ...); }
+template <class... K>
+constexpr bool all_inertia_layout() { return (inertia_layout<K>() && ...); }
+static_assert(all_aero_layout<ks::aero_unsteady_ordered_restore_drag, ks::aero_unsteady_ordered_restore_apparent_mass,
+                              ks::aero_unsteady_ordered_restore_incidence_trig,
+                              ks::aero_unsteady_ordered_restore_torsion_trig, ks::aero_unsteady_ordered_restore_all,
+                              ks::aero_unsteady_ordered_restore_other, ks::aero_quasisteady_ordered_restore_drag,
+                              ks::aero_quasisteady_ordered_restore_apparent_mass,
+                              ks::aero_quasisteady_ordered_restore_incidence_trig,
+                              ks::aero_quasisteady_ordered_restore_torsion_trig,
+                              ks::aero_quasisteady_ordered_restore_all, ks::aero_quasisteady_ordered_restore_other>(),
+              "restore kernels keep the aerodynamic output layout");
+static_assert(all_inertia_layout<ks::inertia_ordered_restore_foreshortening, ks::inertia_ordered_restore_cg,
+                                 ks::inertia_ordered_restore_section_inertia, ks::inertia_ordered_restore_pitch_trig,
+                                 ks::inertia_ordered_restore_all, ks::inertia_ordered_restore_other>(),
+              "restore kernels keep the inertia output layout");
 static_assert(ks::structural::n_out == 6 && StructOut::M_v == 0 && StructOut::M_w == 1 && StructOut::c_vx == 2 &&
                   StructOut::c_wx == 3 && StructOut::c_phix == 4 && StructOut::c_phi == 5,
               "structural kernel: out = [M_v, M_w, c_vx, c_wx, c_phix, c_phi]");
 static_assert(ks::aero_unsteady::Col::H >= 0, "the unsteady kernel has a Jacobian column for H");
+
+const Bound& inertia_restore_kernel(InertiaRestore r) {
+  switch (r) {
+    case InertiaRestore::none: return bound<ks::inertia_ordered>();
+    case InertiaRestore::foreshortening: return bound<ks::inertia_ordered_restore_foreshortening>();
+    case InertiaRestore::cg: return bound<ks::inertia_ordered_restore_cg>();
+    case InertiaRestore::section_inertia: return bound<ks::inertia_ordered_restore_section_inertia>();
+    case InertiaRestore::pitch_trig: return bound<ks::inertia_ordered_restore_pitch_trig>();
+    case InertiaRestore::all: return bound<ks::inertia_ordered_restore_all>();
+    case InertiaRestore::other: return bound<ks::inertia_ordered_restore_other>();
+  }
+  throw std::logic_error("inertia_restore_kernel: unknown group");
+}
+
+template <class Unsteady, class Quasisteady>
+const Bound& aero_pair(AeroModel a) {
+  if (a == AeroModel::unsteady) return bound<Unsteady>();
+  return bound<Quasisteady>();
+}
+
+const Bound& aero_restore_kernel(AeroModel a, AeroRestore r) {
+  if (a == AeroModel::typical_section)
+    throw std::invalid_argument("the restore kernels of docs/ordering.md 6.5 exist for the quasisteady and unsteady "
+                                "aerodynamic models only, not for typical-section");
+  switch (r) {
+    case AeroRestore::none: return aero_pair<ks::aero_unsteady_ordered, ks::aero_quasisteady_ordered>(a);
+    case AeroRestore::drag:
+      return aero_pair<ks::aero_unsteady_ordered_restore_drag, ks::aero_quasisteady_ordered_restore_drag>(a);
+    case AeroRestore::apparent_mass:
+      return aero_pair<ks::aero_unsteady_ordered_restore_apparent_mass,
+                       ks::aero_quasisteady_ordered_restore_apparent_mass>(a);
+    case AeroRestore::incidence_trig:
+      return aero_pair<ks::aero_unsteady_ordered_restore_incidence_trig,
+                       ks::aero_quasisteady_ordered_restore_incidence_trig>(a);
+    case AeroRestore::torsion_trig:
+      return aero_pair<ks::aero_unsteady_ordered_restore_torsion_trig,
+                       ks::aero_quasisteady_ordered_restore_torsion_trig>(a);
+    case AeroRestore::all:
+      return aero_pair<ks::aero_unsteady_ordered_restore_all, ks::aero_quasisteady_ordered_restore_all>(a);
+    case AeroRestore::other:
+      return aero_pair<ks::aero_unsteady_ordered_restore_other, ks::aero_quasisteady_ordered_restore_other>(a);
+  }
+  throw std::logic_error("aero_restore_kernel: unknown group");
+}
 
 const Bound& inertia_kernel(LoadsVariant l) {
   switch (l) {
@@ -331,9 +429,17 @@ BladeModel::BladeModel(const Case& c, const Blade& blade, const structure::ModeS
   if (root.pitch_spring) Kroot_ += *root.pitch_spring * phi0 * phi0.transpose();
   C_ = modes.modal_damping();
 
-  k_inertia_ = &inertia_kernel(opt_.inertia_loads.value_or(opt_.loads));
+  const LoadsVariant inertia_loads = opt_.inertia_loads.value_or(opt_.loads);
+  const LoadsVariant aero_loads = opt_.aero_loads.value_or(opt_.loads);
+  if ((opt_.inertia_restore != InertiaRestore::none && inertia_loads != LoadsVariant::ordered) ||
+      (opt_.aero_restore != AeroRestore::none && aero_loads != LoadsVariant::ordered))
+    throw std::invalid_argument("a restore kernel (docs/ordering.md 6.5) restores terms of the ordered loads: "
+                                "its family's loads must be 'ordered'");
+  k_inertia_ = opt_.inertia_restore != InertiaRestore::none ? &inertia_restore_kernel(opt_.inertia_restore)
+                                                             : &inertia_kernel(inertia_loads);
   k_struct_ = &bound<ks::structural>();
-  k_aero_ = &aero_kernel(opt_.aero, opt_.aero_loads.value_or(opt_.loads));
+  k_aero_ = opt_.aero_restore != AeroRestore::none ? &aero_restore_kernel(opt_.aero, opt_.aero_restore)
+                                                    : &aero_kernel(opt_.aero, aero_loads);
 }
 
 namespace {

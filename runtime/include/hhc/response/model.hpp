@@ -31,6 +31,11 @@ namespace hhc::response {
 enum class AeroModel { quasisteady, unsteady, typical_section };
 enum class LoadsVariant { implicit, ordered, ordered_report };
 enum class ReverseFlow { eqn_4_31, eqn_4_29 };
+// The restore kernels of the attribution (docs/ordering.md 6.5): the consistent ordered kernel with
+// one group of its dropped terms exact (generated NAME_ordered_restore_GROUP; "other": the dropped
+// terms of no group). Used only where that family's loads are `ordered`.
+enum class InertiaRestore { none, foreshortening, cg, section_inertia, pitch_trig, all, other };
+enum class AeroRestore { none, drag, apparent_mass, incidence_trig, torsion_trig, all, other };
 
 const char* to_string(AeroModel a);
 const char* to_string(LoadsVariant l);
@@ -49,12 +54,21 @@ struct ModelOptions {
   // `loads` of one kernel family only (the attribution formulations of docs/ordering.md section 6:
   // e.g. implicit inertia with ordered aerodynamics); unset: `loads`.
   std::optional<LoadsVariant> aero_loads, inertia_loads;
+  // A group of dropped terms restored in the ordered inertia / aerodynamic kernel (docs/ordering.md
+  // 6.5); none: the ordered kernel itself. The BladeModel refuses a restore of a family whose loads
+  // are not `ordered`, and an aerodynamic restore with the typical-section model (not generated).
+  InertiaRestore inertia_restore = InertiaRestore::none;
+  AeroRestore aero_restore = AeroRestore::none;
 };
 
 // The formulations of `hhc-verify formulations` (docs/ordering.md section 6), by name:
 //   implicit | ordered | ordered-report                 the `--loads` variants;
 //   aero-ordered | aero-ordered-report                  ordered aerodynamic, implicit inertia loads;
-//   inertia-ordered | inertia-ordered-report            ordered inertia, implicit aerodynamic loads.
+//   inertia-ordered | inertia-ordered-report            ordered inertia, implicit aerodynamic loads;
+//   ordered+GROUP                                       ordered, one group of dropped terms restored
+//     (docs/ordering.md 6.5): inertia groups foreshortening, cg, section-inertia, pitch-trig,
+//     inertia-all, inertia-other; aerodynamic groups drag, apparent-mass, incidence-trig,
+//     torsion-trig, aero-all, aero-other; ordered+all: inertia-all and aero-all together.
 // Throws std::invalid_argument for any other name (the message lists them).
 void apply_formulation(const std::string& name, ModelOptions& mo);
 std::vector<std::string> formulation_names();
