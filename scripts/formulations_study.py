@@ -169,6 +169,47 @@ def doc_tables(result):
             + "\n".join(att) + "\n")
 
 
+def restore_ranking(results, mu_min=0.2):
+    """The ranking of the restore groups (docs/ordering.md 6.5): for every ordered+GROUP variant and
+    measure, the median and the range of its share of the ordered formulation's difference to
+    implicit over the cases, both aerodynamic models and mu >= mu_min; rows sorted by the median
+    share of Z. Empty when no restore formulation was run."""
+    keep = [m for m in MEASURES if m[0] != "trim"]
+    rows = []
+    for base, var, what in ATTRIBUTION:
+        if not var.startswith("ordered+"):
+            continue
+        shares = {m[0]: [] for m in keep}
+        for r in results:
+            pts = {(p["aero"], p["mu"], p["formulation"]): p for p in r["points"]}
+            for aero in r["aero"]:
+                for mu in r["mu"]:
+                    if mu < mu_min - 1e-12:
+                        continue
+                    b, v = pts.get((aero, mu, base)), pts.get((aero, mu, var))
+                    if not (b and v and b["converged"] and v["converged"] and "relative_to_implicit" in b):
+                        continue
+                    for name, _, m in keep:
+                        mb, mv = m(b["relative_to_implicit"]), m(v["relative_to_implicit"])
+                        if mb is not None and mv is not None and mb != 0:
+                            shares[name].append(100 * (1 - mv / mb))
+        if not shares["Z"]:
+            continue
+        rows.append((var, what, shares))
+    if not rows:
+        return ""
+    med = lambda v: sorted(v)[len(v) // 2] if len(v) % 2 else 0.5 * sum(sorted(v)[len(v) // 2 - 1:len(v) // 2 + 1])
+    rows.sort(key=lambda r: -med(r[2]["Z"]))
+    lines = ["| --loads | restored | " + " | ".join(f"{m[0]}: median (range)" for m in keep) + " |",
+             "|" + "---|" * (2 + len(keep))]
+    for var, what, sh in rows:
+        cells = [f"{med(v):.0f} ({min(v):.0f} .. {max(v):.0f})" if v else "—" for v in (sh[m[0]] for m in keep)]
+        lines.append(f"| `{var}` | {what} | " + " | ".join(cells) + " |")
+    n = max(len(r[2]["Z"]) for r in rows)
+    return (f"Share (percent) of the ordered formulation's difference to implicit closed, over {n} points "
+            f"(cases x aerodynamic models x mu >= {mu_min:g}):\n\n" + "\n".join(lines) + "\n")
+
+
 def figures(result, name, out):
     try:
         import matplotlib
@@ -220,6 +261,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     ok = True
     md = []
+    results = []
     for name in a.cases:
         case = name if name.endswith(".toml") else os.path.join(root, "cases", name + ".toml")
         stem = os.path.splitext(os.path.basename(case))[0]
@@ -234,6 +276,7 @@ def main():
             ok = False
             continue
         r["case"] = os.path.relpath(case, root)
+        results.append(r)
         with open(os.path.join(a.out, f"{stem}.json"), "w") as f:
             json.dump(r, f, indent=1)
         md.append(f"### {stem}\n\n" + table(r))
@@ -243,6 +286,11 @@ def main():
             md.append(f"#### {stem}: attribution\n\n" + attribution(r))
         if not a.no_plots:
             figures(r, stem, a.out)
+    rk = restore_ranking(results)
+    if rk:
+        with open(os.path.join(a.out, "restore_ranking.md"), "w") as f:
+            f.write(rk)
+        md.append("### restore kernels: ranking (docs/ordering.md 6.5)\n\n" + rk)
     with open(os.path.join(a.out, "table.md"), "w") as f:
         f.write("\n".join(md))
     print("\n".join(md))

@@ -153,7 +153,8 @@ int run(int argc, char** argv) {
   app.add_flag("--check", check, "regenerate in memory and fail with a diff if the output directory is stale");
   app.add_flag("--ordering-log", ordering_log,
                "also print, for every ordered kernel output, its leading order and the number of terms "
-               "kept and dropped by the ordering scheme (docs/ordering.md), to stderr");
+               "kept and dropped by the ordering scheme (docs/ordering.md), and for every restore kernel its "
+               "group (docs/ordering.md 6.5), to stderr");
   hhc::cli_rules::tidy(app);  // flags take no value: --check=2 is refused (hhc_common/cli.hpp)
   if (const auto flag = hhc::cli_rules::flag_given_value(app, argc, argv)) return bad_input(*flag);
   if (const auto word = hhc::cli_rules::unknown_option(app, argc, argv)) return bad_input(*word);
@@ -186,6 +187,7 @@ int run(int argc, char** argv) {
         continue;
       hhc::derive::consistent_ordered_program(p, &log);
       hhc::derive::report_ordered_program(p, &log);
+      hhc::derive::restored_ordered_programs(p, &log);  // the restore kernels (docs/ordering.md 6.5)
     }
     for (const auto& l : log) std::cerr << "ordering: " << l << "\n";
   }
