@@ -130,7 +130,10 @@ class Generator {
       return 0;
     };
     std::string top_extra;
-    const double u = uniform(0.0, 1.0);
+    // Valid inputs with probability 0.25 (0.0625 + 0.9375 x 0.20), every mutation class scaled by
+    // 0.9375: with the 32 kernels of generated/ about half of the valid inputs leave a kernel's domain,
+    // and the evaluated count must stay clear of its bound below (it sat at it with 0.20).
+    const double u = chance(0.0625) ? 0.0 : uniform(0.0, 1.0);
     if (u < 0.20) {
       in.what = "valid";
     } else if (u < 0.30) {  // a number that does not fit a double, or a non-JSON literal
