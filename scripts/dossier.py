@@ -317,6 +317,9 @@ CLOSED = [  # name, case, mu, aero, controller, mode, extra
     ("oh_det", "oh6a", 0.253, "unsteady", "deterministic", "global", []),
 ]
 
+# Closed loops whose Floquet tracking (10.5, 11.5) is also run with the frozen-H linearization.
+FROZEN_TOO = ("hl6", "ar6", "oh_cau")
+
 
 def define_jobs(J, quick):
     for c in MODE_CASES:
@@ -342,6 +345,12 @@ def define_jobs(J, quick):
                 csvname = f"tip_{c}_{a}_{mu:.1f}.csv" if mu in (0.2, 0.3, 0.4) else None
                 J.add(f"r73_{c}_{a}_{mu:.1f}", "hhcsim", ["response", case(c), "--mu", str(mu), "--trim", "flap",
                                                         "--aero", a, "--json"], csv=csvname)
+    # The same unsteady sweeps with the other linearization (frozen H; the default is full,
+    # docs/stability.md): the chapter VII stability statements with both side by side.
+    for c in ("soft_inplane", "stiff_inplane"):
+        for mu in MU_SWEEP:
+            J.add(f"r73_{c}_unsteady_{mu:.1f}_frozen", "hhcsim", ["response", case(c), "--mu", str(mu), "--trim", "flap",
+                                                                "--aero", "unsteady", "--linearize", "frozen-H", "--json"])
     J.add("r73_am_off", "hhcsim", ["response", case("soft_inplane"), "--mu", "0.4", "--trim", "flap", "--aero",
                                    "quasisteady", "--apparent-mass", "off", "--json"], csv="tip_am_off.csv")
     for mu in (0.1, 0.2, 0.3, 0.4):
@@ -386,6 +395,10 @@ def define_jobs(J, quick):
         noise = ["--noise-scale", "auto"] if ctl in ("cautious", "dual") and "--noise-scale" not in extra else []
         J.add("cl_" + name, "hhcsim", ["hhc", case(c), "--mu", str(mu), "--aero", a, "--controller", ctl, "--mode", mode,
                                         "--iterations", "5", "--json"] + noise + extra)
+        if name in FROZEN_TOO:  # the stability tracking of chapters X and XI with frozen H as well
+            J.add("cl_" + name + "_frozen", "hhcsim", ["hhc", case(c), "--mu", str(mu), "--aero", a, "--controller", ctl,
+                                                        "--mode", mode, "--iterations", "5", "--json", "--linearize",
+                                                        "frozen-H"] + noise + extra)
 
 
 # --------------------------------------------------------------------------------------------
@@ -543,10 +556,12 @@ def v_ch73(J, V, R, figs, figdir):
     stab = {}
     for c in ("soft_inplane", "stiff_inplane"):
         for mu in MU_SWEEP:
-            for a in ("quasisteady", "unsteady"):
-                x = d(c, a, mu)
+            for a in ("quasisteady", "unsteady", "frozen"):
+                x = J.j(f"r73_{c}_unsteady_{mu:.1f}_frozen") if a == "frozen" else d(c, a, mu)
                 if x and x.get("converged"):
                     stab[(c, a, mu)] = named_reals(x["floquet"], vacuum_names(J.j(f"modes_{c}")))
+                elif a == "frozen":
+                    V.fail("ch73", f"{c} unsteady frozen-H mu {mu}")
     names = list(vacuum_names(J.j("modes_soft_inplane")).values())
     for c in ("soft_inplane", "stiff_inplane"):
         for mu in MU_SWEEP:
@@ -554,21 +569,51 @@ def v_ch73(J, V, R, figs, figdir):
             for nm in names:
                 qv = stab.get((c, "quasisteady", mu), {}).get(nm)
                 uv = stab.get((c, "unsteady", mu), {}).get(nm)
-                cells.append(f"{f(qv, 4)} / {f(uv, 4)}")
+                fv = stab.get((c, "frozen", mu), {}).get(nm)
+                cells.append(f"{f(qv, 4)} / {f(uv, 4)} / {f(fv, 4)}")
             rows.append(f"| {c} | {mu:.1f} | " + " | ".join(cells) + " |")
     V["ch73.stability_table"] = "\n".join(rows)
-    V["ch73.stab_header"] = " | ".join(f"{n} QS / U" for n in names)
+    V["ch73.stab_header"] = " | ".join(f"{n} QS / full / frozen" for n in names)
     V["ch73.stab_sep"] = "|" + "|".join(["---"] * (len(names) + 2)) + "|"
-    # unsteady/QS damping ratio of flap1 and lag1
-    rat = {}
-    for nm in ("flap1", "lag1"):
-        vals = [stab[(c, "unsteady", mu)][nm] / stab[(c, "quasisteady", mu)][nm]
-                for c in ("soft_inplane",) for mu in MU_SWEEP[1:]
-                if (c, "unsteady", mu) in stab and (c, "quasisteady", mu) in stab
-                and nm in stab[(c, "unsteady", mu)] and nm in stab[(c, "quasisteady", mu)]]
-        rat[nm] = (min(vals), max(vals)) if vals else (None, None)
-    V["ch73.flap1_ratio"] = f"{f(rat['flap1'][0], 2)}-{f(rat['flap1'][1], 2)}"
-    V["ch73.lag1_ratio"] = f"{f(rat['lag1'][0], 2)}-{f(rat['lag1'][1], 2)}"
+
+    # The damping ratios unsteady / QS of the first flap, lag and torsion modes with each
+    # linearization (issue 16 item 4), and which linearization the report's statements fit.
+    def ratio(c, a, mu, nm):
+        u, q = stab.get((c, a, mu), {}).get(nm), stab.get((c, "quasisteady", mu), {}).get(nm)
+        return u / q if (u is not None and q) else None
+
+    lrows = []
+    for c in ("soft_inplane", "stiff_inplane"):
+        for nm in ("flap1", "lag1", "torsion1"):
+            cells = []
+            for mu in MU_SWEEP:
+                rf, rz = ratio(c, "unsteady", mu, nm), ratio(c, "frozen", mu, nm)
+                cells.append(f"{f(rf, 2)} / {f(rz, 2)}")
+            lrows.append(f"| {c} | {nm} | " + " | ".join(cells) + " |")
+    V["ch73.lin_table"] = "\n".join(lrows)
+    V["ch73.lin_header"] = " | ".join(f"mu {mu:.1f}" for mu in MU_SWEEP)
+    V["ch73.lin_sep"] = "|" + "|".join(["---"] * (len(MU_SWEEP) + 2)) + "|"
+
+    def spread(c, a, nm, mus):
+        v = [ratio(c, a, mu, nm) for mu in mus]
+        v = [x for x in v if x is not None]
+        return (min(v), max(v)) if v else (None, None)
+
+    def rng(t):
+        return f"{f(t[0], 2)}-{f(t[1], 2)}"
+
+    for a, key in (("unsteady", "full"), ("frozen", "frozen")):
+        V[f"ch73.hover_{key}"] = ", ".join(f"{nm} {f(ratio('soft_inplane', a, 0.0, nm), 2)}" for nm in ("flap1", "lag1", "torsion1"))
+        V[f"ch73.flap1_{key}"] = rng(spread("soft_inplane", a, "flap1", MU_SWEEP[1:]))
+        V[f"ch73.lag1_{key}"] = rng(spread("soft_inplane", a, "lag1", MU_SWEEP[1:]))
+        V[f"ch73.stiff_lag1_{key}"] = rng(spread("stiff_inplane", a, "lag1", MU_SWEEP))
+        V[f"ch73.tors1_{key}"] = rng(spread("soft_inplane", a, "torsion1", MU_SWEEP))
+    # The sanity bar of the full linearization: soft-in-plane first flap in hover within 10 % of QS.
+    hf = ratio("soft_inplane", "unsteady", 0.0, "flap1")
+    V["ch73.sanity"] = (f"{f(hf, 3)}: within 10 % of quasisteady (passes)" if hf is not None and abs(hf - 1) <= 0.1
+                        else f"{f(hf, 3)}: NOT within 10 % of quasisteady")
+    if hf is None or abs(hf - 1) > 0.1:
+        V.fail("ch73", "sanity bar: soft-in-plane hover flap1 full/QS not within 10 %")
     unstable = []
     for c in ("soft_inplane", "stiff_inplane"):
         vac = vacuum_names(J.j(f"modes_{c}"))
@@ -1158,8 +1203,14 @@ def v_ch10(J, V, R, figs, figdir):
             f"1.25 / 1.25 / 1.4, 10 / 1.7 / 1.5 (10.4) | {root(hl, 'peak_to_peak_total', ROOT_LOADS)} | shears < 1.05, feathering 2.5 | {root(ar, 'peak_to_peak_total', ROOT_LOADS)} |",
             f"| root loads max abs, iteration 5 (x baseline), same order | feathering 4, lagging 1.5, flapping 1.15 (10.4) | {root(hl, 'max_abs', ROOT_LOADS)} | shears ~1, feathering 1.5 | {root(ar, 'max_abs', ROOT_LOADS)} |",
             f"| power change iterations 1-5; thrust change at 5 | +0.58 % then +0.90..+1.03 %; thrust +0.2 % (10.5) | {pw(hl)} | +0.19 % then +0.15 %; thrust -0.06 % | {pw(ar)} |",
-            f"| Floquet damping change (% of baseline, + = more stable), iterations 1-5 | -0.34..+0.58 %, lag2 +27..30 % (10.5) | {fl(hl, 'hingeless_offset5')} | -0.05..+0.04 % | {fl(ar, 'articulated_offset5')} |",
+            f"| Floquet damping change (% of baseline, + = more stable), iterations 1-5, full linearization | -0.34..+0.58 %, lag2 +27..30 % (10.5) | {fl(hl, 'hingeless_offset5')} | -0.05..+0.04 % | {fl(ar, 'articulated_offset5')} |",
         ]
+        hlz, arz = J.j("cl_hl6_frozen"), J.j("cl_ar6_frozen")
+        if hlz and arz:
+            rows.append(f"| the same, frozen-H linearization | -0.34..+0.58 %, lag2 +27..30 % (10.5) | {fl(hlz, 'hingeless_offset5')} | -0.05..+0.04 % | {fl(arz, 'articulated_offset5')} |")
+        else:
+            V.fail("ch10", "closed loops with frozen H")
+            rows.append("| the same, frozen-H linearization | | did not run or converge | | |")
         if hld and ard:
             rows.append(f"| deterministic global 6x6: max input (deg); shears at 5 (%); moments at 5 (x) | (not in the report) | "
                         f"{max_theta(hld['iterations'][1:]):.3f}; {shears(hld)}; {moms(hld)} | | {max_theta(ard['iterations'][1:]):.3f}; {shears(ard)}; {moms(ard)} |")
@@ -1249,10 +1300,18 @@ def v_ch11(J, V, R, figs, figdir):
     else:
         V.fail("ch11", "phase")
         V["ch11.sep"] = "n/a"
-    for dd, lab in ((cau, "cautious global"), (det, "deterministic global")):
+    for dd, lab in ((cau, "cautious global"), (det, "deterministic global"), (J.j("cl_oh_cau_frozen"), "cautious global, frozen H")):
         if not dd:
             rows.append(f"| {lab} | | did not run or converge | |")
             V.fail("ch11", lab)
+            continue
+        if lab.endswith("frozen H"):  # only the stability tracking differs (the loads are the same response)
+            ch = floquet_change(dd["iterations"], vacuum_names(J.j("modes_oh6a")))
+            l2 = ch.get("lag2")
+            others = [v for k, v in ch.items() if k != "lag2"]
+            rows.append(f"| {lab}: Floquet damping change (+ = more stable) | lag2 +18 %, others <= 4 % (11.5) | lag2 "
+                        + (f"{l2[0]:+.2f}..{l2[1]:+.2f} %" if l2 else "n/a")
+                        + f", others {min(v[0] for v in others):+.2f}..{max(v[1] for v in others):+.2f} % | |")
             continue
         it = dd["iterations"]
         rows.append(f"| {lab}, iteration 5: shears v / lat / long (% of baseline) | < {R['oh_shears_pct']['value']} % all three (11.4) | "

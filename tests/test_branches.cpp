@@ -265,7 +265,7 @@ TEST(Branches, SoftInplaneSweepTracksEveryBranch) {
       c.theta1s = -12.0 * mu * kDeg;
       c.theta1c = 2.0 * mu * kDeg;
       c.lambda = 0.02 + 0.05 * (0.4 - mu);
-      const auto rs = s.rotor->response(c, mo, ro);
+      const auto rs = s.rotor->response(c, mo, ro, nullptr, Linearization::frozen_H);
       ASSERT_TRUE(rs.result.converged) << aero << " mu " << mu << ": " << rs.result.failure;
       expect_unique_structural(rs.result.floquet, s.n_modes, aero + " frozen H, mu " + std::to_string(mu));
       frozen.push_back({mu, rs.result.floquet});

@@ -295,3 +295,38 @@ TEST(hhcClosedLoop, FixedGainQuasisteadyReducesShears) {
     EXPECT_LT(res.evaluations[5].loads.hub[static_cast<std::size_t>(s)].peak_to_peak, 0.02 * base) << s;
   }
 }
+
+// The plant's Floquet tracking (chapters X-XI) uses the linearization of PlantOptions, by default
+// the full one (docs/stability.md), and gives the exponents RotorAnalysis::response gives for the
+// same controls with the same linearization (one shared path, response::full_floquet).
+TEST(hhcPlantStability, FloquetTrackingUsesTheChosenLinearization) {
+  using hhc::response::AeroModel;
+  using hhc::response::Linearization;
+  const auto f = trimmed_soft_inplane(AeroModel::unsteady, 0.3);
+  const Eigen::VectorXd theta = Eigen::VectorXd::Zero(6);
+  EXPECT_EQ(hhc::hhcloop::PlantOptions{}.linearization, Linearization::full);
+  for (const auto lin : {Linearization::full, Linearization::frozen_H}) {
+    auto po = options(AeroModel::unsteady, f.c);
+    po.linearization = lin;
+    NonlinearPlant plant(*f.rotor, f.trimmed, po);
+    const auto& e = plant.evaluate(theta);
+    ASSERT_TRUE(e.converged);
+    hhc::response::Controls ctl = f.trimmed;
+    ctl.hhc = {};
+    ctl.ibc.clear();
+    ctl.hhc_frequency = e.trim.hhc_frequency;
+    const auto rs = f.rotor->response(ctl, po.model, po.response, nullptr, lin);
+    ASSERT_TRUE(rs.result.converged) << rs.result.failure;
+    ASSERT_EQ(e.floquet.size(), rs.result.floquet.size());
+    ASSERT_FALSE(e.floquet.empty());
+    for (std::size_t i = 0; i < e.floquet.size(); ++i) {
+      // Same model, controls and options from the same (cold) start: the same numbers.
+      EXPECT_NEAR(e.floquet[i].real, rs.result.floquet[i].real, 1e-9) << i;
+      EXPECT_NEAR(e.floquet[i].imag, rs.result.floquet[i].imag, 1e-9) << i;
+      EXPECT_EQ(e.floquet[i].branch, rs.result.floquet[i].branch) << i;
+    }
+    if (lin == Linearization::full) {
+      EXPECT_EQ(rs.linearization, Linearization::full);
+    }
+  }
+}

@@ -28,6 +28,7 @@ struct HhcOptions {
   double mu = 0.3;
   std::string controller = "fixed-gain", mode = "global", objective = "shears";
   std::string aero = "unsteady", apparent_mass = "on";
+  std::string linearize = "full";      // Floquet linearization of the unsteady model (docs/stability.md)
   std::string convention = "printed";  // sign convention of the HHC input harmonics (plant.hpp)
   std::string inputs = "hhc";          // control inputs: hhc | ibc:LIST | hhc+ibc:LIST
   bool retrim = false;                 // re-trim inside the loop with the commanded inputs
@@ -100,6 +101,7 @@ control::ControlInputSet parse_inputs(const std::string& spec) {
 hhcloop::PlantOptions plant_options(const HhcOptions& o, const Case& c) {
   hhcloop::PlantOptions po;
   po.model = model_options(o);
+  po.linearization = o.linearize == "full" ? response::Linearization::full : response::Linearization::frozen_H;
   po.convention = hhcloop::parse_hhc_convention(o.convention);
   po.response.harmonics = o.harmonics > 0 ? o.harmonics : c.discretization.harmonics;
   po.response.tolerance = o.tolerance;
@@ -318,7 +320,7 @@ int run_hhc(const HhcOptions& o) {
   j["controller"] = hhcloop::to_string(kind);
   j["mode"] = kind == hhcloop::ControllerKind::fixed_gain || kind == hhcloop::ControllerKind::lms ? "local" : o.mode;
   j["objective"] = o.objective;
-  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"convention", o.convention}, {"noise", o.noise}, {"noise_scale", o.noise_scale}, {"lambda", o.lambda},
+  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"linearize", o.linearize}, {"convention", o.convention}, {"noise", o.noise}, {"noise_scale", o.noise_scale}, {"lambda", o.lambda},
                   {"transfer", o.transfer}};
   j["units"] = {{"theta", "deg, Eqn 6.92 order [0s, 0c, cs, cc, ss, sc]"},
                 {"Z", "N_b/rev sine, cosine hub-load harmonics normalized by I_b (5.59), Eqn 6.93 / 10.2 order"},
@@ -477,7 +479,7 @@ int run_open(const HhcOptions& o) {
   j["converged"] = true;
   j["study"] = o.study;
   if (!inputs.is_full_hhc()) j["inputs"] = {{"spec", inputs.spec()}, {"names", inputs.names()}};
-  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"convention", o.convention}};
+  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"linearize", o.linearize}, {"convention", o.convention}};
   j["trim"] = trim_j;
   j["measurement_names"] = hhcloop::measurement_names(plant.options().objective, c.rotor.blades);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(inputs.size());
@@ -581,6 +583,10 @@ void add_common(CLI::App* s, HhcOptions& o) {
   s->add_option("--mu", o.mu, "advance ratio")->required()->check(CLI::Range(0.0, 1.0));
   s->add_option("--aero", o.aero, "quasisteady | unsteady")->check(CLI::IsMember({"quasisteady", "unsteady"}));
   s->add_option("--apparent-mass", o.apparent_mass, "on | off")->check(CLI::IsMember({"on", "off"}));
+  s->add_option("--linearize", o.linearize,
+                "full (default: the augmented states of every station in the Floquet state) | frozen-H (H held, our "
+                "reading of the report's forward-flight method); unsteady model only")
+      ->check(CLI::IsMember({"frozen-H", "full"}));
   s->add_option("--convention", o.convention,
                 "sign of the HHC cosine harmonics: printed (Eqn 6.88) | report (the form of Tables 8.1, 8.2)")
       ->check(CLI::IsMember({"printed", "report"}));

@@ -35,7 +35,7 @@ struct SimOptions {
   std::string case_file;
   bool json = false, timing = false;
   std::string aero = "unsteady", apparent_mass = "on", loads = "implicit", jacobian = "analytic";
-  std::string linearize = "frozen-H", convergence = "norm", reverse_flow = "4.31", axial = "on";
+  std::string linearize = "full", convergence = "norm", reverse_flow = "4.31", axial = "on";
   double mu = kUnset, theta0_deg = kUnset, theta1s_deg = kUnset, theta1c_deg = kUnset, lambda = kUnset;
   int harmonics = 0, max_iterations = 40, tabulate = 65;
   double tolerance = 1e-6;
@@ -58,8 +58,8 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
       ->check(CLI::IsMember({"implicit", "ordered", "ordered-report"}));
   s->add_option("--jacobian", o.jacobian, "analytic | fd")->check(CLI::IsMember({"analytic", "fd"}));
   s->add_option("--linearize", o.linearize,
-                "frozen-H (default: H held, our reading of the report's forward-flight method) | full (the "
-                "augmented states of every station in the perturbation state); unsteady model only")
+                "full (default: the augmented states of every station in the perturbation state) | frozen-H (H "
+                "held, our reading of the report's forward-flight method); unsteady model only")
       ->check(CLI::IsMember({"frozen-H", "full"}));
   s->add_option("--reverse-flow", o.reverse_flow, "4.31 (default) | 4.29")->check(CLI::IsMember({"4.31", "4.29"}));
   s->add_option("--axial-displacement", o.axial, "on | off: u, u*, u** in the loads (the report neglects them)")

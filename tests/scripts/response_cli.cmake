@@ -99,3 +99,17 @@ string(JSON m GET "${h}" trim method)
 if(NOT m STREQUAL "hover")
   message(FATAL_ERROR "trimmed hover JSON lacks trim.method = hover")
 endif()
+# 10. The default linearization of the unsteady model is full (docs/stability.md): the response of
+# section 1 reports it and lists the aerodynamic-state exponents; --linearize frozen-H lists none.
+string(JSON lin GET "${a}" options linearize)
+string(JSON na ERROR_VARIABLE e LENGTH "${a}" floquet_aerodynamic)
+if(NOT lin STREQUAL "full" OR e OR na LESS 1)
+  message(FATAL_ERROR "default response: expected options.linearize full and floquet_aerodynamic exponents, got '${lin}' (${e})")
+endif()
+execute_process(COMMAND ${HHCSIM} response ${CASE} --mu 0.3 ${CTRL} --linearize frozen-H --json RESULT_VARIABLE rc
+                OUTPUT_VARIABLE fz ERROR_VARIABLE err)
+string(JSON lin GET "${fz}" options linearize)
+string(JSON na ERROR_VARIABLE e LENGTH "${fz}" floquet_aerodynamic)
+if(NOT rc EQUAL 0 OR NOT lin STREQUAL "frozen-H" OR NOT e)
+  message(FATAL_ERROR "--linearize frozen-H: expected exit 0, options.linearize frozen-H and no floquet_aerodynamic, got ${rc} '${lin}': ${err}")
+endif()

@@ -145,20 +145,7 @@ ResponseSolution RotorAnalysis::response(const response::Controls& controls, con
   s.result = response::solve_periodic(*s.modal.model, controls, ro, s.modal.labels, initial, s.modal.weights);
   if (full && options.floquet) {
     s.linearization = linearization;
-    auto& r = s.result;
-    if (r.converged) {
-      const double rtol = response::next_rtol(r, ro);  // as the frozen-H Floquet pass of solve_periodic
-      if (!response::augmented_floquet(*s.modal.model, controls, r.y, r.H, ro, rtol, s.modal.labels, s.augmented)) {
-        r.converged = false;
-        r.failure = s.augmented.failure;
-      } else {
-        // The physical branch per identified mode, as frozen H's (docs/stability.md section 5).
-        response::place_full_on_branches(*s.modal.model, controls, r.y, r.H, ro, s.modal.labels, s.augmented.structural);
-        r.transition = s.augmented.transition;
-        for (const auto& e : s.augmented.structural) r.floquet.push_back(e);
-        r.time_total_s += s.augmented.time_s;
-      }
-    }
+    response::full_floquet(*s.modal.model, controls, ro, s.modal.labels, s.result, s.augmented);
   }
   return s;
 }

@@ -126,7 +126,15 @@ void NonlinearPlant::set_trim(const response::Controls& trimmed) {
 bool NonlinearPlant::solve(const response::Controls& ctl, const Eigen::VectorXd& theta_deg, response::ResponseResult& r,
                            PlantFailure& failure) {
   const response::FourierSeries* init = (opt_.warm_start && have_previous_) ? &previous_ : nullptr;
-  r = response::solve_periodic(*modal_.model, ctl, opt_.response, modal_.labels, init, modal_.weights);
+  const bool full = opt_.response.floquet && opt_.linearization == response::Linearization::full &&
+                    modal_.model->options().aero == response::AeroModel::unsteady;
+  response::ResponseOptions ro = opt_.response;
+  if (full) ro.floquet = false;  // replaced by the full linearization's below
+  r = response::solve_periodic(*modal_.model, ctl, ro, modal_.labels, init, modal_.weights);
+  if (full && r.converged) {
+    response::AugmentedFloquet aug;
+    response::full_floquet(*modal_.model, ctl, ro, modal_.labels, r, aug);
+  }
   ++responses_;
   if (!r.converged) {
     failure = {"periodic response did not converge: " + r.failure, {}, theta_deg};

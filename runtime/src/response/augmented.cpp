@@ -568,4 +568,20 @@ bool augmented_floquet(const BladeModel& model, const Controls& c, const Fourier
   return true;
 }
 
+bool full_floquet(const BladeModel& model, const Controls& c, const ResponseOptions& opt,
+                  const std::vector<std::string>& labels, ResponseResult& r, AugmentedFloquet& out) {
+  if (!r.converged) return false;
+  const double rtol = next_rtol(r, opt);  // as the frozen-H Floquet pass of solve_periodic
+  if (!augmented_floquet(model, c, r.y, r.H, opt, rtol, labels, out)) {
+    r.converged = false;
+    r.failure = out.failure;
+    return false;
+  }
+  place_full_on_branches(model, c, r.y, r.H, opt, labels, out.structural);
+  r.transition = out.transition;
+  r.floquet.assign(out.structural.begin(), out.structural.end());
+  r.time_total_s += out.time_s;
+  return true;
+}
+
 }  // namespace hhc::response

@@ -129,12 +129,12 @@ class RotorAnalysis final : public response::ModelSource {
   // Hover equilibrium and eigenvalues (section 3.2) at the given controls.
   HoverSolution hover(const response::Controls& controls, const response::ModelOptions& model,
                       const response::HoverOptions& options = {},
-                      response::Linearization linearization = response::Linearization::frozen_H) const;
+                      response::Linearization linearization = response::Linearization::full) const;
   // Forward-flight periodic response with Floquet exponents (section 3.4; options.floquet).
   ResponseSolution response(const response::Controls& controls, const response::ModelOptions& model,
                             const response::ResponseOptions& options,
                             const response::FourierSeries* initial = nullptr,
-                            response::Linearization linearization = response::Linearization::frozen_H) const;
+                            response::Linearization linearization = response::Linearization::full) const;
   // The Floquet exponents of a converged response with the given linearization, without solving the
   // response again (docs/stability.md section 5): the solution's own when it was solved with that
   // linearization or with quasisteady aerodynamics (both are the same analysis there), else the

@@ -32,6 +32,7 @@
 #include "hhc/case.hpp"
 #include "hhc/control/control.hpp"
 #include "hhc/hubloads/hubloads.hpp"
+#include "hhc/response/augmented.hpp"
 #include "hhc/response/model.hpp"
 #include "hhc/response/model_source.hpp"
 #include "hhc/response/periodic.hpp"
@@ -81,6 +82,9 @@ struct PlantOptions {
   HhcConvention convention = HhcConvention::printed;
   response::ModelOptions model;        // aerodynamics etc. of the response and hub-load models
   response::ResponseOptions response;  // harmonics, tolerance, Floquet ...
+  // The Floquet analysis's linearization when response.floquet is set (unsteady aerodynamics;
+  // docs/stability.md): full (the default) or frozen H.
+  response::Linearization linearization = response::Linearization::full;
   Objective objective = Objective::shears;
   bool warm_start = true;              // start each response from the previous converged one
   // The control vector theta (degrees): the six HHC inputs of 6.92 by default, or any set of HHC

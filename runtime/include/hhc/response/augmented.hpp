@@ -125,4 +125,13 @@ bool augmented_floquet(const BladeModel& model, const Controls& c, const Fourier
                        const ResponseOptions& opt, double rtol, const std::vector<std::string>& labels,
                        AugmentedFloquet& out);
 
+// The full linearization's Floquet analysis of a converged response r (solved with opt.floquet
+// false: RotorAnalysis::response, hhc::NonlinearPlant): augmented_floquet at the
+// quasilinearization's next tolerance (next_rtol), the structural exponents placed on their
+// physical branches (place_full_on_branches); r.floquet and r.transition are replaced by the full
+// linearization's and its time is added to r.time_total_s. Returns false with r.converged false and
+// r.failure set when the integration fails or misses its bound.
+bool full_floquet(const BladeModel& model, const Controls& c, const ResponseOptions& opt,
+                  const std::vector<std::string>& labels, ResponseResult& r, AugmentedFloquet& out);
+
 }  // namespace hhc::response
