@@ -270,3 +270,129 @@ TEST(Augmented, StructuredFloquetMatchesTightCvode) {
               << worst_aero << " per rev; " << fast.steps << " steps, estimate " << fast.error_estimate << "\n";
   }
 }
+
+// The typical-section model with its states (issue 16 item 1): the augmented matrix of
+// augmented_blocks (one aerodynamic station, the typical one; Q_TS = the typical station's downwash
+// folded into the loads' Jacobians) against central differences of the nonlinear first-order
+// system assembled here from the kernels' residual and downwash only:
+//   z = [y, y*, X1, X2],  H_TS = h1 X1 + h2 X2 + H0,  Q_TS = Q_ts(y, y*, y**),
+//   y** from R(y, y*, y**; H_TS, Q_TS(y, y*, y**)) = 0 (Newton),  X* = [X2; A21 X1 + A22 X2 + Q_TS].
+TEST(Augmented, TypicalSectionMatrixMatchesTheNonlinearSystem) {
+  SoftHover f;
+  ModelOptions mo;
+  mo.aero = AeroModel::typical_section;
+  const auto mm = f.s.rotor->model(f.c.theta0, mo);
+  const BladeModel& model = *mm.model;
+  const int m = model.modes(), ts = model.typical_station();
+  const auto aero = station_aero(model);
+  ASSERT_EQ(aero.size(), 1u);
+  ASSERT_EQ(aero[0].station, ts);
+  Controls c = f.c;
+  c.mu = 0.3;
+  c.theta1s = -3 * kDeg;
+  const double psi = 1.1, H0 = 0.004;
+  const StationAero& a = aero[0];
+  // Q_TS of a kinematic state (the downwash does not depend on H_TS, Q_TS).
+  auto q_ts = [&](const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd) {
+    Evaluation e;
+    model.evaluate(y, yd, ydd, psi, c, {0.0, 1.0}, false, e);
+    return e.stations[static_cast<std::size_t>(ts)].Q;
+  };
+  // The state derivative; ydd_out: the accelerations found.
+  auto rhs = [&](const Eigen::VectorXd& z, Eigen::VectorXd* ydd_out) {
+    const Eigen::VectorXd y = z.head(m), yd = z.segment(m, m);
+    const double X1 = z(2 * m), X2 = z(2 * m + 1), Hts = a.h1 * X1 + a.h2 * X2 + H0;
+    Eigen::VectorXd ydd = Eigen::VectorXd::Zero(m);
+    for (int it = 0; it < 30; ++it) {
+      const double q = q_ts(y, yd, ydd);
+      Evaluation e;
+      ParameterJacobians pj;
+      model.evaluate(y, yd, ydd, psi, c, {Hts, q}, true, e, 0.0, &pj);
+      const Eigen::MatrixXd J = e.R_ydd + pj.R_TS.col(1) * pj.Q_ydd.row(ts);
+      const Eigen::VectorXd step = J.partialPivLu().solve(e.R);
+      ydd -= step;
+      if (step.norm() < 1e-14 * std::max(1.0, ydd.norm())) break;
+    }
+    const double q = q_ts(y, yd, ydd);
+    Eigen::VectorXd d(2 * m + 2);
+    d << yd, ydd, X2, a.a21 * X1 + a.a22 * X2 + q;
+    if (ydd_out) *ydd_out = ydd;
+    return d;
+  };
+  Eigen::VectorXd z(2 * m + 2);
+  z << Eigen::VectorXd::LinSpaced(m, 0.02, -0.01), Eigen::VectorXd::LinSpaced(m, -0.01, 0.01), 0.03, -0.02;
+  Eigen::VectorXd ydd0;
+  rhs(z, &ydd0);
+  const double Hts0 = a.h1 * z(2 * m) + a.h2 * z(2 * m + 1) + H0;
+  AugmentedBlocks b;
+  augmented_blocks(model, z.head(m), z.segment(m, m), ydd0, psi, c,
+                   {Hts0, q_ts(z.head(m), z.segment(m, m), ydd0)}, JacobianMode::analytic, 1e-6, b);
+  const Eigen::MatrixXd A = augmented_matrix(b, aero);
+  ASSERT_EQ(A.rows(), 2 * m + 2);
+  Eigen::MatrixXd F(2 * m + 2, 2 * m + 2);
+  const double h = 1e-6;
+  for (int j = 0; j < 2 * m + 2; ++j) {
+    Eigen::VectorXd zp = z, zm = z;
+    zp(j) += h;
+    zm(j) -= h;
+    F.col(j) = (rhs(zp, nullptr) - rhs(zm, nullptr)) / (2 * h);
+  }
+  const double err = (A - F).cwiseAbs().maxCoeff(), scale = A.cwiseAbs().maxCoeff();
+  std::cout << "  typical section: |A - central differences| " << err << " of " << scale << "\n";
+  // Central differences of a smooth system, h = 1e-6: ~1e-10 relative (observed 1.1e-8 of 92).
+  EXPECT_LT(err, 1e-6 * scale);
+  // The negative control: without the Q_TS dependence the matrix is measurably different.
+  Evaluation e;
+  ParameterJacobians pj;
+  model.evaluate(z.head(m), z.segment(m, m), ydd0, psi, c, {Hts0, q_ts(z.head(m), z.segment(m, m), ydd0)}, true, e, 0.0, &pj);
+  // (The downwash depends on y and y*, not on y**: the fold is R_TS,Q [Q_y,ts Q_y*,ts].)
+  const double fold = std::max((pj.R_TS.col(1) * pj.Q_y.row(ts)).cwiseAbs().maxCoeff(),
+                               (pj.R_TS.col(1) * pj.Q_yd.row(ts)).cwiseAbs().maxCoeff());
+  std::cout << "  typical section: largest entry of the Q_TS fold R_TS,Q Q_row " << fold << "\n";
+  EXPECT_GT(fold, 1e3 * err);
+}
+
+// The typical section's full Floquet analysis: structured integrator against tight CVODE, two
+// aerodynamic exponents at the typical station, and the first flap mode between frozen and the
+// quasisteady value as for the unsteady model (the typical station's own lift deficiency).
+TEST(Augmented, TypicalSectionFloquet) {
+  const test_util::Setup s = test_util::setup_from_file(kSoft, 8 * kDeg);
+  Controls c;
+  c.mu = 0.3, c.theta0 = 8 * kDeg, c.theta1s = -4 * kDeg, c.theta1c = 1 * kDeg, c.lambda = 0.02;
+  ModelOptions mo;
+  mo.aero = AeroModel::typical_section;
+  const auto mm = s.rotor->model(c.theta0, mo);
+  const BladeModel& model = *mm.model;
+  ResponseOptions ro;
+  const auto frozen = solve_periodic(model, c, ro, s.labels);
+  ASSERT_TRUE(frozen.converged) << frozen.failure;
+  ResponseResult full = frozen;
+  AugmentedFloquet fast, ref;
+  ASSERT_TRUE(full_floquet(model, c, ro, s.labels, full, fast)) << fast.failure;
+  ASSERT_EQ(fast.aerodynamic.size(), 2u);
+  for (const auto& e : fast.aerodynamic) EXPECT_EQ(e.station, model.typical_station() + 1);
+  ResponseOptions rc = ro;
+  rc.augmented_integrator = ResponseOptions::AugmentedIntegrator::cvode;
+  rc.rtol_min = 1e-11;
+  ASSERT_TRUE(augmented_floquet(model, c, frozen.y, frozen.H_TS, rc, 1e-11, s.labels, ref)) << ref.failure;
+  ASSERT_EQ(fast.structural.size(), ref.structural.size());
+  double worst = 0.0;
+  for (const auto& e : ref.structural) {
+    double best = 1e9;
+    for (const auto& g : fast.structural) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
+    worst = std::max(worst, best);
+  }
+  EXPECT_LT(worst, 1e-7);
+  // Same branches in both linearizations, and the structural exponents differ (the states matter).
+  double moved = 0.0;
+  ASSERT_EQ(full.floquet.size(), frozen.floquet.size());
+  for (const auto& e : full.floquet) {
+    const auto it = std::find_if(frozen.floquet.begin(), frozen.floquet.end(),
+                                 [&](const FloquetExponent& g) { return g.branch == e.branch && (g.imag >= 0) == (e.imag >= 0); });
+    ASSERT_NE(it, frozen.floquet.end()) << e.branch;
+    moved = std::max(moved, std::fabs(it->real - e.real));
+  }
+  EXPECT_GT(moved, 1e-3);
+  std::cout << "  typical section full: structured vs CVODE " << worst << " per rev; largest shift from frozen " << moved
+            << "; aerodynamic " << fast.aerodynamic[0].real << ", " << fast.aerodynamic[1].real << "\n";
+}

@@ -280,7 +280,11 @@ void print_aero_summary(const std::vector<response::AugmentedExponent>& v) {
                            v.size(), it->real, it->station, it->station_x);
 }
 
-bool full_linearization(const SimOptions& o) { return o.linearize == "full" && o.aero == "unsteady"; }
+// Hover: the unsteady model only (the typical section has no hover analysis); forward flight: the
+// unsteady and the typical-section model (docs/stability.md).
+bool full_linearization(const SimOptions& o, bool hover) {
+  return o.linearize == "full" && (o.aero == "unsteady" || (!hover && o.aero == "typical-section"));
+}
 
 // Stability of a converged solution: the largest real part (per rev) of the Floquet exponents or
 // hover eigenvalues. A positive one is a converged but UNSTABLE solution (|Floquet multiplier| =
@@ -332,7 +336,7 @@ int run_hover(const SimOptions& o) {
   if (!trimmed.method.empty() && !trimmed.t.converged) return report_trim_failure(o, trimmed, o.mu);
   response::HoverOptions ho;
   ho.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
-  const bool full = full_linearization(o);
+  const bool full = full_linearization(o, true);
   const auto hs = b.rotor->hover(b.controls, model_options(o), ho,
                                  full ? response::Linearization::full : response::Linearization::frozen_H);
   const auto& r = hs.result;
@@ -404,7 +408,7 @@ int run_response(const SimOptions& o) {
   const bool warm = trimmed.t.trims_reported && trimmed.t.y.rows() == rc.discretization.modes &&
                     trimmed.t.y.harmonics() == ro.harmonics;
   if (warm && o.convergence == "norm") ro.tolerance = std::min(ro.tolerance, trim::FullTrimOptions{}.inner_tolerance);
-  const bool full = full_linearization(o);
+  const bool full = full_linearization(o, false);
   const auto rs = b.rotor->response(b.controls, model_options(o), ro, warm ? &trimmed.t.y : nullptr,
                                     full ? response::Linearization::full : response::Linearization::frozen_H);
   const auto& r = rs.result;

@@ -139,7 +139,7 @@ ResponseSolution RotorAnalysis::response(const response::Controls& controls, con
   ResponseSolution s;
   s.controls = controls;
   s.modal = this->model(controls.theta0, model);
-  const bool full = linearization == response::Linearization::full && model.aero == response::AeroModel::unsteady;
+  const bool full = linearization == response::Linearization::full && response::has_aerodynamic_states(model.aero);
   response::ResponseOptions ro = options;
   if (full) ro.floquet = false;  // replaced by the full linearization's below
   s.result = response::solve_periodic(*s.modal.model, controls, ro, s.modal.labels, initial, s.modal.weights);
@@ -159,8 +159,8 @@ StabilitySolution RotorAnalysis::stability(const ResponseSolution& s, const resp
     out.failure = r.failure.empty() ? "the response did not converge" : r.failure;
     return out;
   }
-  const bool unsteady = s.modal.model->options().aero == response::AeroModel::unsteady;
-  if (!unsteady || linearization == s.linearization) {
+  const auto aero = s.modal.model->options().aero;
+  if (!response::has_aerodynamic_states(aero) || linearization == s.linearization) {
     // The solution's own analysis (quasisteady: the one analysis; ResponseSolution::linearization
     // is frozen_H unless the full linearization replaced its Floquet exponents).
     out.converged = true;
@@ -171,11 +171,12 @@ StabilitySolution RotorAnalysis::stability(const ResponseSolution& s, const resp
   if (linearization == response::Linearization::full) {
     response::AugmentedFloquet aug;
     const double rtol = response::next_rtol(r, options);  // as RotorAnalysis::response
-    if (!response::augmented_floquet(*s.modal.model, s.controls, r.y, r.H, options, rtol, s.modal.labels, aug)) {
+    const auto& H = aero == response::AeroModel::typical_section ? r.H_TS : r.H;
+    if (!response::augmented_floquet(*s.modal.model, s.controls, r.y, H, options, rtol, s.modal.labels, aug)) {
       out.failure = aug.failure;
       return out;
     }
-    response::place_full_on_branches(*s.modal.model, s.controls, r.y, r.H, options, s.modal.labels, aug.structural);
+    response::place_full_on_branches(*s.modal.model, s.controls, r.y, H, options, s.modal.labels, aug.structural);
     out.converged = true;
     for (const auto& e : aug.structural) out.structural.push_back(e);
     out.aerodynamic = std::move(aug.aerodynamic);

@@ -127,7 +127,7 @@ bool NonlinearPlant::solve(const response::Controls& ctl, const Eigen::VectorXd&
                            PlantFailure& failure) {
   const response::FourierSeries* init = (opt_.warm_start && have_previous_) ? &previous_ : nullptr;
   const bool full = opt_.response.floquet && opt_.linearization == response::Linearization::full &&
-                    modal_.model->options().aero == response::AeroModel::unsteady;
+                    response::has_aerodynamic_states(modal_.model->options().aero);
   response::ResponseOptions ro = opt_.response;
   if (full) ro.floquet = false;  // replaced by the full linearization's below
   r = response::solve_periodic(*modal_.model, ctl, ro, modal_.labels, init, modal_.weights);

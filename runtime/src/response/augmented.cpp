@@ -24,15 +24,24 @@ namespace hhc::response {
 
 const char* to_string(Linearization l) { return l == Linearization::full ? "full" : "frozen-H"; }
 
+bool has_aerodynamic_states(AeroModel aero) { return aero == AeroModel::unsteady || aero == AeroModel::typical_section; }
+
 std::vector<StationAero> station_aero(const BladeModel& model) {
   std::vector<StationAero> a;
-  for (const auto& s : model.stations()) {
+  const auto aero = model.options().aero;
+  if (!has_aerodynamic_states(aero)) return a;
+  const int ns = static_cast<int>(model.stations().size());
+  for (int i = 0; i < ns; ++i) {
+    if (aero == AeroModel::typical_section && i != model.typical_station()) continue;
+    const auto& s = model.stations()[static_cast<std::size_t>(i)];
     StationAero t;
     t.k = (s.x0 + model.e1()) / model.bR();  // U_y0'' = x0 + e1 (4.57)
     t.a21 = -0.01365 * t.k * t.k;
     t.a22 = -0.3455 * t.k;
     t.h1 = 0.006825 * t.k * t.k;  // = -A21/2
     t.h2 = 0.10805 * t.k;         // = -(2162/6910) A22
+    t.station = i;
+    t.x0 = s.x0;
     a.push_back(t);
   }
   return a;
@@ -41,13 +50,26 @@ std::vector<StationAero> station_aero(const BladeModel& model) {
 void augmented_blocks(const BladeModel& model, const Eigen::VectorXd& y, const Eigen::VectorXd& yd,
                       const Eigen::VectorXd& ydd, double psi, const Controls& c, const std::vector<double>& H,
                       JacobianMode jacobian, double fd_step, AugmentedBlocks& out) {
-  if (model.options().aero != AeroModel::unsteady)
-    throw std::invalid_argument("augmented_blocks: the full linearization needs the unsteady model");
+  const auto aero = model.options().aero;
+  if (!has_aerodynamic_states(aero))
+    throw std::invalid_argument("augmented_blocks: the full linearization needs the unsteady or typical-section model");
   const int m = model.modes();
   Evaluation ev;
   ParameterJacobians pj;
   model.evaluate(y, yd, ydd, psi, c, H, true, ev, 0.0, &pj);
   if (jacobian == JacobianMode::fd) finite_difference_jacobians(model, y, yd, ydd, psi, c, H, 0.0, fd_step, ev);
+  if (aero == AeroModel::typical_section) {
+    // Q_TS is the typical station's downwash: its perturbation enters the loads through R_TS,Q.
+    const Eigen::Index ts = model.typical_station();
+    const Eigen::VectorXd rq = pj.R_TS.col(1);
+    ev.R_y += rq * pj.Q_y.row(ts);
+    ev.R_yd += rq * pj.Q_yd.row(ts);
+    ev.R_ydd += rq * pj.Q_ydd.row(ts);
+    pj.R_H = pj.R_TS.col(0);
+    pj.Q_y = pj.Q_y.row(ts).eval();
+    pj.Q_yd = pj.Q_yd.row(ts).eval();
+    pj.Q_ydd = pj.Q_ydd.row(ts).eval();
+  }
   Eigen::PartialPivLU<Eigen::MatrixXd> A(ev.R_ydd);
   out.Kq.resize(m, 2 * m);
   out.Kq.leftCols(m) = -A.solve(ev.R_y);
@@ -240,6 +262,19 @@ void split_exponents(const std::vector<AugmentedExponent>& all, std::vector<Augm
   });
 }
 
+std::vector<double> aero_x(const std::vector<StationAero>& aero) {
+  std::vector<double> x;
+  for (const auto& a : aero) x.push_back(a.x0);
+  return x;
+}
+
+void renumber_stations(const std::vector<StationAero>& aero, std::vector<AugmentedExponent>& all) {
+  // label_exponents numbers the aerodynamic stations 1.. in the order of `aero`: the model's.
+  for (auto& e : all)
+    if (!e.structural && e.station >= 1 && e.station <= static_cast<int>(aero.size()))
+      e.station = aero[static_cast<std::size_t>(e.station - 1)].station + 1;
+}
+
 AugmentedHover solve_hover_full(const BladeModel& model, const Controls& controls, const HoverOptions& options,
                                 const std::vector<std::string>& labels) {
   if (model.options().aero != AeroModel::unsteady)
@@ -251,7 +286,7 @@ AugmentedHover solve_hover_full(const BladeModel& model, const Controls& control
   Controls c = controls;
   c.mu = 0.0;
   const int m = model.modes(), ns = static_cast<int>(model.stations().size());
-  const Eigen::VectorXd z = Eigen::VectorXd::Zero(m);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(m);  // (unsteady: every station carries states)
   // The equilibrium's H = Q/2 at every station (4.64): H_f = Q_f = 0 with the predictor gain 1/2.
   Evaluation ev;
   model.evaluate(out.hover.y0, z, z, 0.0, c, std::vector<double>(static_cast<std::size_t>(2 * ns), 0.0), false, ev, 0.5);
@@ -388,10 +423,11 @@ bool augmented_floquet(const BladeModel& model, const Controls& c, const Fourier
                        const ResponseOptions& opt, double rtol, const std::vector<std::string>& labels,
                        AugmentedFloquet& out) {
   const auto t_start = std::chrono::steady_clock::now();
-  const int m = model.modes(), ns = static_cast<int>(model.stations().size()), n = 2 * m + 2 * ns;
   FloquetData d;
   d.model = &model, d.controls = &c, d.y = &y, d.H = &H, d.opt = &opt;
   d.aero = station_aero(model);
+  if (d.aero.empty()) throw std::invalid_argument("augmented_floquet: the model has no aerodynamic states");
+  const int m = model.modes(), ns = static_cast<int>(d.aero.size()), n = 2 * m + 2 * ns;
   d.n = n;
   if (opt.tabulate > 0) d.build_table(opt.tabulate | 1), d.pack_table();
   double tol = std::max(opt.rtol_min, rtol);
@@ -498,8 +534,7 @@ bool augmented_floquet(const BladeModel& model, const Controls& c, const Fourier
   }
   Eigen::EigenSolver<Eigen::MatrixXd> es(out.transition), eb(Abar);
   const Eigen::VectorXcd L = es.eigenvalues(), lb = eb.eigenvalues();
-  std::vector<double> sx;
-  for (const auto& s : model.stations()) sx.push_back(s.x0);
+  const std::vector<double> sx = aero_x(d.aero);
   // A multiplier is known to (integration tolerance) x ||Phi|| absolutely: resolved (relative
   // error below ~1e-4, exponent error below ~2e-5 per rev) only above 1e4 times that. The fast
   // aerodynamic roots of the outer stations (~ -0.3 k per rev, k up to 36: multipliers ~1e-30) are not.
@@ -563,6 +598,7 @@ bool augmented_floquet(const BladeModel& model, const Controls& c, const Fourier
       fe.participation = a.participation;
     }
   }
+  renumber_stations(d.aero, all);
   split_exponents(all, out.structural, out.aerodynamic);
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return true;
@@ -572,12 +608,14 @@ bool full_floquet(const BladeModel& model, const Controls& c, const ResponseOpti
                   const std::vector<std::string>& labels, ResponseResult& r, AugmentedFloquet& out) {
   if (!r.converged) return false;
   const double rtol = next_rtol(r, opt);  // as the frozen-H Floquet pass of solve_periodic
-  if (!augmented_floquet(model, c, r.y, r.H, opt, rtol, labels, out)) {
+  // The base values of the aerodynamic states the loads use: per station, or [H_TS, Q_TS].
+  const FourierSeries& H = model.options().aero == AeroModel::typical_section ? r.H_TS : r.H;
+  if (!augmented_floquet(model, c, r.y, H, opt, rtol, labels, out)) {
     r.converged = false;
     r.failure = out.failure;
     return false;
   }
-  place_full_on_branches(model, c, r.y, r.H, opt, labels, out.structural);
+  place_full_on_branches(model, c, r.y, H, opt, labels, out.structural);
   r.transition = out.transition;
   r.floquet.assign(out.structural.begin(), out.structural.end());
   r.time_total_s += out.time_s;

@@ -193,8 +193,8 @@ void place_on_branches(std::vector<FloquetExponent>& floquet, const std::vector<
 void place_full_on_branches(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
                             const ResponseOptions& opt, const std::vector<std::string>& labels,
                             std::vector<AugmentedExponent>& structural) {
-  const int m = model.modes(), ns = static_cast<int>(model.stations().size()), n = 2 * m + 2 * ns;
   const std::vector<StationAero> aero = station_aero(model);
+  const int m = model.modes(), ns = static_cast<int>(aero.size()), n = 2 * m + 2 * ns;
   const int NB = 16;  // as augmented_floquet's averaged system
   Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(n, n);
   AugmentedBlocks b;
@@ -208,8 +208,7 @@ void place_full_on_branches(const BladeModel& model, const Controls& c, const Fo
     Abar += augmented_matrix(b, aero) / NB;
   }
   Eigen::EigenSolver<Eigen::MatrixXd> eb(Abar);
-  std::vector<double> sx;
-  for (const auto& st : model.stations()) sx.push_back(st.x0);
+  const std::vector<double> sx = aero_x(aero);
   std::vector<AugmentedExponent> id;
   label_exponents(eb.eigenvectors(), m, ns, labels, sx, id);
   std::vector<FloquetExponent> averaged;

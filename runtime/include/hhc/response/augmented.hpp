@@ -39,13 +39,21 @@ struct AugmentedExponent : FloquetExponent {
                                 // resolution; real/imag are then the psi-averaged system's
 };
 
-// Coefficients of 4.21/4.22 at one station.
+// Coefficients of 4.21/4.22 at one station that carries aerodynamic states.
 struct StationAero {
   double k = 0.0;          // reduced frequency U_y0''/bR
   double a21 = 0.0, a22 = 0.0;  // 4.57
   double h1 = 0.0, h2 = 0.0;    // dH = h1 dX1 + h2 dX2 (4.22)
+  int station = 0;         // the model station (0-based, root to tip)
+  double x0 = 0.0;         // its x0 (over l)
 };
+// The stations whose augmented states enter the full linearization: every station (unsteady
+// model), or the typical station alone (typical-section model: its H_TS and Q_TS drive every
+// station's lift, Ref. 13); empty for quasisteady aerodynamics.
 std::vector<StationAero> station_aero(const BladeModel& model);
+// Whether the model has aerodynamic states (unsteady or typical-section): the models for which the
+// full linearization differs from frozen H.
+bool has_aerodynamic_states(AeroModel aero);
 
 // The psi-dependent blocks of the full linearization at one azimuth:
 //   dy** = Kq [dy; dy*] - P dH,       dQ = Gq [dy; dy*] + Qydd dy**.
@@ -59,6 +67,11 @@ struct AugmentedBlocks {
 // Blocks about (y, y*, y**) at psi with the per-station H (the base value the loads use) and the
 // frozen-H Jacobians; jacobian = fd replaces R_y, R_y*, R_y** by central differences of the same
 // kernels (R_H and the Q row stay the kernels' exact ones).
+// Typical-section model: H = [H_TS, Q_TS] (the values every station's lift uses), one aerodynamic
+// station (the typical one, ts), and the loads depend on Q_TS as well, which is the typical
+// station's downwash: dQ_TS = Q_y,ts dy + Q_y*,ts dy* + Q_y**,ts dy**. With R_TS = dR/d(H_TS, Q_TS)
+// (the kernel's columns) the loads' Jacobians become R_y + R_TS,Q Q_y,ts (and * and **), P =
+// (R_y** + R_TS,Q Q_y**,ts)^-1 R_TS,H, and the Q row is the typical station's.
 void augmented_blocks(const BladeModel& model, const Eigen::VectorXd& y, const Eigen::VectorXd& yd,
                       const Eigen::VectorXd& ydd, double psi, const Controls& c, const std::vector<double>& H,
                       JacobianMode jacobian, double fd_step, AugmentedBlocks& out);
@@ -88,6 +101,12 @@ void augmented_apply_coupling(const AugmentedBlocks& b, const std::vector<Statio
 void label_exponents(const Eigen::MatrixXcd& V, int m, int ns, const std::vector<std::string>& labels,
                      const std::vector<double>& station_x, std::vector<AugmentedExponent>& out,
                      const std::vector<bool>* not_structural = nullptr);
+
+// The x0 of the stations of station_aero (label_exponents' station_x), and the aerodynamic
+// exponents' station renumbered from label_exponents' 1-based index into `aero` to the model's
+// 1-based station (the same for the unsteady model; the typical station for the typical section).
+std::vector<double> aero_x(const std::vector<StationAero>& aero);
+void renumber_stations(const std::vector<StationAero>& aero, std::vector<AugmentedExponent>& all);
 
 // Sort structural exponents by (mode, -imag) and aerodynamic ones by (station, real) and split.
 void split_exponents(const std::vector<AugmentedExponent>& all, std::vector<AugmentedExponent>& structural,
