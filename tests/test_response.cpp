@@ -233,3 +233,87 @@ TEST(ResponseModel, LinearizationEqualsFiniteElementMatrices) {
   EXPECT_LT(dm2, dm1 / 50);
   EXPECT_LT(dk2, dk1 / 50 + 1e-12);
 }
+
+// The projection of the kernel Jacobians onto the modes (BladeModel::evaluate, docs/response.md
+// section 10a) in every branch it has: each aerodynamic model, implicit and ordered loads, the
+// reverse-flow switch of 4.29, the axial displacement off, and a mode count other than the case's
+// (not the H predictor: its Jacobian keeps dloads/dH fixed, a Newton approximation by design). R_y, R_y*, R_y** against central differences of the same residual
+// (finite_difference_jacobians), the pitch columns R_theta against a uniform pitch change and, for
+// the typical section, R_TS against changes of H_TS and Q_TS.
+TEST(ResponseModel, ProjectedJacobiansMatchCentralDifferencesInEveryBranch) {
+  const double th0 = 8 * kDeg;
+  struct Variant {
+    AeroModel aero;
+    LoadsVariant loads;
+    ReverseFlow rf;
+    bool axial;
+    int modes;
+  };
+  const Variant variants[] = {
+      {AeroModel::unsteady, LoadsVariant::implicit, ReverseFlow::eqn_4_31, true, -1},
+      {AeroModel::unsteady, LoadsVariant::ordered, ReverseFlow::eqn_4_29, true, -1},
+      {AeroModel::quasisteady, LoadsVariant::ordered_report, ReverseFlow::eqn_4_31, false, 4},
+      {AeroModel::typical_section, LoadsVariant::implicit, ReverseFlow::eqn_4_31, true, 8},
+  };
+  for (const Variant& v : variants) {
+    auto s = test_util::setup_from_file(kSoft, th0, v.modes);
+    ModelOptions mo;
+    mo.aero = v.aero;
+    mo.loads = v.loads;
+    mo.reverse_flow = v.rf;
+    mo.axial_displacement = v.axial;
+    const auto mm = s.model(mo);
+    const BladeModel& model = *mm.model;
+    const int m = model.modes(), ns = static_cast<int>(model.stations().size());
+    Controls c;
+    c.mu = 0.35, c.theta0 = th0, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
+    const Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(m, 0.03, -0.02), yd = Eigen::VectorXd::LinSpaced(m, -0.02, 0.01),
+                          ydd = Eigen::VectorXd::LinSpaced(m, 0.01, -0.004);
+    std::vector<double> H;
+    if (v.aero == AeroModel::unsteady)
+      for (int n = 0; n < ns; ++n) H.push_back(0.01 + 0.0005 * n);
+    if (v.aero == AeroModel::typical_section) H = {0.02, 0.9};
+    // Retreating side (psi = 250 deg): the reverse-flow region of mu 0.35 crosses inboard stations.
+    for (const double psi : {1.1, 250 * kDeg}) {
+      Evaluation ev, fd;
+      ParameterJacobians pj;
+      model.evaluate(y, yd, ydd, psi, c, H, true, ev, 0.0, &pj);
+      Evaluation e0;
+      model.evaluate(y, yd, ydd, psi, c, H, true, e0);  // without the parameter Jacobians
+      EXPECT_EQ((e0.R_y - ev.R_y).cwiseAbs().maxCoeff(), 0.0);
+      fd.R = ev.R;
+      finite_difference_jacobians(model, y, yd, ydd, psi, c, H, 0.0, 1e-6, fd);
+      const Eigen::MatrixXd* an[3] = {&ev.R_y, &ev.R_yd, &ev.R_ydd};
+      const Eigen::MatrixXd* nu[3] = {&fd.R_y, &fd.R_yd, &fd.R_ydd};
+      for (int a = 0; a < 3; ++a) {
+        const double scale = an[a]->cwiseAbs().maxCoeff();
+        ASSERT_GT(scale, 0.0);
+        // Central differences, relative step 1e-6: truncation and round-off ~1e-9 of the entries.
+        EXPECT_LT((*an[a] - *nu[a]).cwiseAbs().maxCoeff(), 1e-7 * scale)
+            << to_string(v.aero) << " " << to_string(v.loads) << " psi " << psi << " derivative order " << a;
+      }
+      // R_theta: a uniform pitch change (theta0 for theta_G; its derivatives have no control of their
+      // own, so only column 0 is checked by differences here; test_hhc_sensitivity checks all three).
+      const double h = 1e-6;
+      Evaluation ep, em;
+      Controls cp = c, cm = c;
+      cp.theta0 += h, cm.theta0 -= h;
+      model.evaluate(y, yd, ydd, psi, cp, H, false, ep);
+      model.evaluate(y, yd, ydd, psi, cm, H, false, em);
+      const Eigen::VectorXd dth = (ep.R - em.R) / (2 * h);
+      EXPECT_LT((dth - pj.R_theta.col(0)).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, dth.cwiseAbs().maxCoeff()))
+          << to_string(v.aero) << " psi " << psi;
+      if (v.aero == AeroModel::typical_section) {
+        for (int k = 0; k < 2; ++k) {
+          auto Hp = H, Hm = H;
+          Hp[static_cast<std::size_t>(k)] += h, Hm[static_cast<std::size_t>(k)] -= h;
+          model.evaluate(y, yd, ydd, psi, c, Hp, false, ep);
+          model.evaluate(y, yd, ydd, psi, c, Hm, false, em);
+          const Eigen::VectorXd d = (ep.R - em.R) / (2 * h);
+          ASSERT_GT(d.cwiseAbs().maxCoeff(), 0.0);
+          EXPECT_LT((d - pj.R_TS.col(k)).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, d.cwiseAbs().maxCoeff()));
+        }
+      }
+    }
+  }
+}

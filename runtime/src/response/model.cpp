@@ -346,33 +346,94 @@ struct Call {
 void call(const Bound& k, const double* station, bool jacobians, Call& c) {
   c.in.resize(static_cast<std::size_t>(k.n_in));
   c.out.resize(static_cast<std::size_t>(k.n_out));
-  for (int i = 0; i < k.n_in; ++i)
-    c.in[static_cast<std::size_t>(i)] = station[k.slot_of_input[static_cast<std::size_t>(i)]];
+  const int* slots = k.slot_of_input.data();
+  double* in = c.in.data();
+  for (int i = 0; i < k.n_in; ++i) in[i] = station[slots[i]];
   if (jacobians) c.jac.resize(static_cast<std::size_t>(k.n_out * k.n_jac));
   k.fn(c.in.data(), c.out.data(), jacobians ? c.jac.data() : nullptr);
 }
 
-// Accumulate G(k, local) += sum_o coef(k, o) * d out_o / d local.
-void accumulate(const Bound& k, const Call& c, const Eigen::MatrixXd& coef, Eigen::MatrixXd& G) {
-  for (int j = 0; j < k.n_jac; ++j) {
-    const int loc = k.local_of_col[static_cast<std::size_t>(j)];
-    if (loc < 0) continue;  // theta_G, H: not functions of the generalized coordinates
-    for (int o = 0; o < coef.cols(); ++o) {
-      const double d = c.jac[static_cast<std::size_t>(o * k.n_jac + j)];
-      if (d != 0.0) G.col(loc) += coef.col(o) * d;
+// The projection of the kernel Jacobians onto the modes (docs/response.md section 10a).
+//
+// At a station every virtual displacement and every chain-rule row is one of kBasis m-vectors, the
+// station's basis b: the mode-shape columns v, w, phi, v_x, w_x, v_xx, w_xx, phi_x and the
+// foreshortening vectors S y, S y*, S y** (u = -y.S y / 2). A kernel output o projects onto one basis
+// vector with a scalar factor (out_basis, the signs and weights of the virtual work), and a local
+// (an input the kernel differentiates) is one basis vector times a scalar in each of dR/dy, dR/dy*,
+// dR/dy** (kChain). So
+//   dR/dy^(q) = sum_stations  b  K_q  b^T,   K_q(a, c) = sum_o [basis(o) = a] f_o  d out_o / d local(q, c) g(q, c),
+// where the scalars K are accumulated from the kernel Jacobians without touching an m-vector, the
+// m x kBasis products b K_q are axpys, and the sum over the stations of (b K)_q b^T is one GEMM of all
+// three quantities over all stations: [W_y; W_y*; W_y**] (3m x kBasis ns) times B^T (kBasis ns x m).
+enum Basis { B_v, B_w, B_phi, B_vx, B_wx, B_Sy, B_Syd, B_Sydd, B_vxx, B_wxx, B_phix, kBasis };
+constexpr int kShapeOfBasis[kBasis] = {kV, kW, kPhi, kVx, kWx, -1, -1, -1, kVxx, kWxx, kPhix};
+// Per quantity q (0: y, 1: y*, 2: y**) and basis column c: the local whose derivative row is that basis
+// vector, and its factor in units of the axial switch ax (-1: no such local; then the column is zero).
+struct ChainEntry {
+  int local;
+  double ax_factor;  // 0: factor 1 (a shape row); else factor ax_factor * ax
+};
+constexpr ChainEntry kChain[3][kBasis] = {
+    {{L_v, 0}, {L_w, 0}, {L_phi, 0}, {L_vx, 0}, {L_wx, 0}, {L_u, -1}, {L_ud, -1}, {L_udd, -1}, {L_vxx, 0}, {L_wxx, 0},
+     {L_phix, 0}},
+    {{L_vd, 0}, {L_wd, 0}, {L_phid, 0}, {L_vxd, 0}, {L_wxd, 0}, {L_ud, -1}, {L_udd, -2}, {-1, 0}, {-1, 0}, {-1, 0},
+     {-1, 0}},
+    {{L_vdd, 0}, {L_wdd, 0}, {L_phidd, 0}, {L_vxdd, 0}, {L_wxdd, 0}, {L_udd, -1}, {-1, 0}, {-1, 0}, {-1, 0}, {-1, 0},
+     {-1, 0}}};
+// The basis vector and sign of each output's virtual displacement (the residual of evaluate()):
+// structural M_v dv_xx + M_w dw_xx + c_vx dv_x + c_wx dw_x + c_phix dphi_x + c_phi dphi; inertia and
+// aerodynamic P_x du - P_y dv - P_z dw - q_x dphi + q_y dw_x - q_z dv_x (du through S y); Q: none.
+constexpr int kStructBasis[6] = {B_vxx, B_wxx, B_vx, B_wx, B_phix, B_phi};
+constexpr double kStructSign[6] = {1, 1, 1, 1, 1, 1};
+constexpr int kLoadBasis[7] = {B_Sy, B_v, B_w, B_phi, B_wx, B_vx, -1};
+constexpr double kLoadSign[7] = {1, -1, -1, -1, 1, -1, 0};
+// Columns of the scalar accumulator: the locals, then the parameters theta_G, theta_G_d, theta_G_dd,
+// H, H_TS, Q_TS.
+constexpr int kThetaCol = kLocals, kHCol = kLocals + 3, kHtsCol = kLocals + 4, kQtsCol = kLocals + 5,
+              kAccCols = kLocals + 6;
+
+// Per thread (a BladeModel is shared by the threads of `hhcsim run --jobs`), reused by every
+// evaluation: no heap allocation once the sizes are reached.
+struct Workspace {
+  Call ci, cs, ca, ck;
+  Eigen::VectorXd d0, d1, d2, Sy, Syd, Sydd;
+  Eigen::MatrixXd basis;  // m x kBasis ns: the stations' basis vectors
+  Eigen::MatrixXd W;      // 3m x kBasis ns: (b K_y; b K_y*; b K_y**) of each station
+  Eigen::MatrixXd RR;     // 3m x m: W B^T
+  void size(int m, int ns) {
+    if (basis.rows() != m || basis.cols() != kBasis * ns) {
+      basis = Eigen::MatrixXd::Zero(m, kBasis * ns);
+      W = Eigen::MatrixXd::Zero(3 * m, kBasis * ns);  // the columns no chain entry writes stay zero
+      RR.resize(3 * m, m);
+    }
+  }
+};
+
+// acc[col * kBasis + basis(o)] += f sign(o) d out_o / d in_col over the kernel's Jacobian columns,
+// for the outputs o0 <= o < o1.
+void accumulate(const Bound& k, const Call& c, const int* col_target, const int* basis, const double* sign, double f,
+                int o0, int o1, double* acc) {
+  const int nj = k.n_jac;
+  for (int o = o0; o < o1; ++o) {
+    const int b = basis[o];
+    if (b < 0) continue;
+    const double fo = f * sign[o];
+    const double* row = c.jac.data() + o * nj;
+    for (int j = 0; j < nj; ++j) {
+      const int t = col_target[j];
+      if (t < 0 || row[j] == 0.0) continue;
+      acc[t * kBasis + b] += fo * row[j];
     }
   }
 }
 
-// Gp(k, c) += sum_o coef(k, o) * d out_o / d theta_G^(c), c = 0, 1, 2 (theta_G, theta_G_d, theta_G_dd).
-void accumulate_theta(const Bound& k, const Call& c, const Eigen::MatrixXd& coef, Eigen::MatrixXd& Gp) {
-  for (int j = 0; j < k.n_jac; ++j) {
-    const int th = k.theta_of_col[static_cast<std::size_t>(j)];
-    if (th < 0) continue;
-    for (int o = 0; o < coef.cols(); ++o) {
-      const double d = c.jac[static_cast<std::size_t>(o * k.n_jac + j)];
-      if (d != 0.0) Gp.col(th) += coef.col(o) * d;
-    }
+// dst (m-vector) += sum_a coef[a] basis.col(a) over the nonzero coefficients.
+inline void combine(const double* basis, int m, const double* coef, double* dst) {
+  for (int a = 0; a < kBasis; ++a) {
+    const double ca = coef[a];
+    if (ca == 0.0) continue;
+    const double* b = basis + a * m;
+    for (int k = 0; k < m; ++k) dst[k] += ca * b[k];
   }
 }
 
@@ -390,13 +451,13 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
   if (pj && !jacobians) throw std::invalid_argument("BladeModel::evaluate: parameter Jacobians need jacobians = true");
   const int ns_total = static_cast<int>(st_.size());
   if (pj) {
-    pj->R_theta = Eigen::MatrixXd::Zero(m_, 3);
-    pj->R_H = Eigen::MatrixXd::Zero(m_, ns_total);
-    pj->R_TS = Eigen::MatrixXd::Zero(m_, 2);
-    pj->Q_y = Eigen::MatrixXd::Zero(ns_total, m_);
-    pj->Q_yd = Eigen::MatrixXd::Zero(ns_total, m_);
-    pj->Q_ydd = Eigen::MatrixXd::Zero(ns_total, m_);
-    pj->Q_theta = Eigen::MatrixXd::Zero(ns_total, 3);
+    pj->R_theta.setZero(m_, 3);
+    pj->R_H.setZero(m_, ns_total);
+    pj->R_TS.setZero(m_, 2);
+    pj->Q_y.setZero(ns_total, m_);
+    pj->Q_yd.setZero(ns_total, m_);
+    pj->Q_ydd.setZero(ns_total, m_);
+    pj->Q_theta.setZero(ns_total, 3);
   }
   const Bound& ki = *k_inertia_;
   const Bound& kst = *k_struct_;
@@ -405,26 +466,65 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
   if (jacobians) {
     out.R_y = Kroot_;
     out.R_yd = C_;
-    out.R_ydd = Eigen::MatrixXd::Zero(m_, m_);
+    out.R_ydd.setZero(m_, m_);
   }
   out.stations.resize(st_.size());
   const control::PitchValue root = ctl.root_pitch(psi);
+  static thread_local Workspace ws;
+  if (jacobians) ws.size(m_, ns_total);
+  Call &ci = ws.ci, &cs = ws.cs, &ca = ws.ca;
+  Eigen::VectorXd &d0 = ws.d0, &d1 = ws.d1, &d2 = ws.d2, &Sy = ws.Sy, &Syd = ws.Syd, &Sydd = ws.Sydd;
+  // The station vector: the inputs that do not change along the span once, the station's own below.
   double sv[kSymbols] = {};
-  Call ci, cs, ca;
-  Eigen::MatrixXd G(m_, kLocals), coef_i(m_, 6), coef_s(m_, 6), coef_a(m_, 7), L(kLocals, m_);
+  using S = Symbol;
+  auto at = [&sv](Symbol q) -> double& { return sv[slot(q)]; };
+  at(S::theta_G_d) = root.dtheta;
+  at(S::theta_G_dd) = root.ddtheta;
+  at(S::H_TS) = opt_.aero == AeroModel::typical_section && H.size() >= 2 ? H[0] : 0.0;
+  at(S::Q_TS) = opt_.aero == AeroModel::typical_section && H.size() >= 2 ? H[1] : 1.0;
+  at(S::psi) = psi, at(S::e1) = e1_, at(S::beta_p) = beta_p_, at(S::mu) = ctl.mu;
+  at(S::lambda) = ctl.lambda, at(S::Rbar) = Rbar_, at(S::bR) = bR_, at(S::CD0_a) = CD0_a_;
+  at(S::k_nc) = opt_.apparent_mass ? 1.0 : 0.0;
+  const bool unsteady_H = opt_.aero == AeroModel::unsteady && !H.empty();
+  const double ax = opt_.axial_displacement ? 1.0 : 0.0;
+  const double G_ = Gamma_, gq = bR_ * Gamma_;
+  // Target accumulator column of each kernel Jacobian column (-1: not used by this evaluation).
+  auto targets = [&](const Bound& k, int* t) {
+    for (int j = 0; j < k.n_jac; ++j) {
+      const int loc = k.local_of_col[static_cast<std::size_t>(j)];
+      const int th = k.theta_of_col[static_cast<std::size_t>(j)];
+      t[j] = loc >= 0 ? loc : -1;
+      if (!pj) continue;
+      if (th >= 0) t[j] = kThetaCol + th;
+      if (j == k.h_col && opt_.aero == AeroModel::unsteady) t[j] = kHCol;
+      if (j == k.hts_col && opt_.aero == AeroModel::typical_section) t[j] = kHtsCol;
+      if (j == k.qts_col && opt_.aero == AeroModel::typical_section) t[j] = kQtsCol;
+    }
+  };
+  constexpr int kMaxJac = 64;
+  int ti[kMaxJac], ts[kMaxJac], ta[kMaxJac];
+  if (jacobians) {
+    if (ki.n_jac > kMaxJac || kst.n_jac > kMaxJac || ka.n_jac > kMaxJac)
+      throw std::logic_error("BladeModel::evaluate: a kernel has more Jacobian columns than the workspace");
+    targets(ki, ti);
+    targets(kst, ts);
+    targets(ka, ta);
+  }
   for (std::size_t n = 0; n < st_.size(); ++n) {
     const Station& s = st_[n];
     const double w = s.weight;
     // Kinematics at the station from the modal coordinates (Eqn 3.2).
-    const Eigen::VectorXd d0 = s.shape.transpose() * y, d1 = s.shape.transpose() * yd, d2 = s.shape.transpose() * ydd;
-    using S = Symbol;
-    auto at = [&sv](Symbol q) -> double& { return sv[slot(q)]; };
+    d0.noalias() = s.shape.transpose() * y;
+    d1.noalias() = s.shape.transpose() * yd;
+    d2.noalias() = s.shape.transpose() * ydd;
     at(S::v) = d0(kV), at(S::w) = d0(kW), at(S::phi) = d0(kPhi), at(S::v_x) = d0(kVx), at(S::w_x) = d0(kWx);
     at(S::v_d) = d1(kV), at(S::w_d) = d1(kW), at(S::phi_d) = d1(kPhi), at(S::v_x_d) = d1(kVx), at(S::w_x_d) = d1(kWx);
     at(S::v_dd) = d2(kV), at(S::w_dd) = d2(kW), at(S::phi_dd) = d2(kPhi), at(S::v_x_dd) = d2(kVx),
     at(S::w_x_dd) = d2(kWx);
     at(S::v_xx) = d0(kVxx), at(S::w_xx) = d0(kWxx), at(S::phi_x) = d0(kPhix);
-    Eigen::VectorXd Sy = s.S * y, Syd = s.S * yd, Sydd = s.S * ydd;
+    Sy.noalias() = s.S * y;
+    Syd.noalias() = s.S * yd;
+    Sydd.noalias() = s.S * ydd;
     if (opt_.axial_displacement) {
       at(S::u) = -0.5 * y.dot(Sy);
       at(S::u_d) = -y.dot(Syd);
@@ -433,14 +533,8 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
       at(S::u) = at(S::u_d) = at(S::u_dd) = 0.0;
     }
     at(S::theta_G) = root.theta + s.twist;
-    at(S::theta_G_d) = root.dtheta;
-    at(S::theta_G_dd) = root.ddtheta;
-    at(S::H) = opt_.aero == AeroModel::unsteady && !H.empty() ? H[n] : 0.0;
-    at(S::H_TS) = opt_.aero == AeroModel::typical_section && H.size() >= 2 ? H[0] : 0.0;
-    at(S::Q_TS) = opt_.aero == AeroModel::typical_section && H.size() >= 2 ? H[1] : 1.0;
-    at(S::psi) = psi, at(S::x0) = s.x0, at(S::e1) = e1_, at(S::beta_p) = beta_p_, at(S::mu) = ctl.mu;
-    at(S::lambda) = ctl.lambda, at(S::Rbar) = Rbar_, at(S::bR) = bR_, at(S::x_A) = s.x_A, at(S::CD0_a) = CD0_a_;
-    at(S::k_nc) = opt_.apparent_mass ? 1.0 : 0.0;
+    at(S::H) = unsteady_H ? H[n] : 0.0;
+    at(S::x0) = s.x0, at(S::x_A) = s.x_A;
     at(S::s_rf) = 1.0;
     at(S::m) = s.m, at(S::x_I) = s.x_I, at(S::I_m2) = s.I_m2, at(S::I_m3) = s.I_m3;
     at(S::EI_lag) = s.EI_lag, at(S::EI_flap) = s.EI_flap, at(S::GJ) = s.GJ;
@@ -451,9 +545,8 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
     if (opt_.aerodynamics) {
       if (opt_.reverse_flow == ReverseFlow::eqn_4_29) {
         // 4.29: s_rf = sign(U_y''), from the kinematics kernel at the same state.
-        Call ck;
-        call(bound<ks::kinematics>(), sv, false, ck);
-        at(S::s_rf) = ck.out[ks::kinematics::Out::U_y2] < 0.0 ? -1.0 : 1.0;
+        call(bound<ks::kinematics>(), sv, false, ws.ck);
+        at(S::s_rf) = ws.ck.out[ks::kinematics::Out::U_y2] < 0.0 ? -1.0 : 1.0;
       }
       call(ka, sv, jacobians, ca);
       for (int i = 0; i < 7; ++i) Pa[i] = ca.out[static_cast<std::size_t>(i)];
@@ -479,7 +572,6 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
     const double* Pi = ci.out.data();
     const double* Ps = cs.out.data();
     StationLoads& sl = out.stations[n];
-    const double G_ = Gamma_, gq = bR_ * Gamma_;
     for (int i = 0; i < 3; ++i) {
       sl.P[i] = Pi[i] + G_ * Pa[i];
       sl.q[i] = Pi[3 + i] + gq * Pa[3 + i];
@@ -496,79 +588,82 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
                   sl.q[2] * sh.col(kVx));
     out.R += w * sl.P[0] * Sy;  // -int P_x du: the tension of the axial equation (4.3) through the foreshortening
     if (!jacobians) continue;
-    // Projection coefficients of each kernel output onto each mode.
-    coef_s.col(0) = w * sh.col(kVxx);
-    coef_s.col(1) = w * sh.col(kWxx);
-    coef_s.col(2) = w * sh.col(kVx);
-    coef_s.col(3) = w * sh.col(kWx);
-    coef_s.col(4) = w * sh.col(kPhix);
-    coef_s.col(5) = w * sh.col(kPhi);
-    coef_i.col(0) = w * Sy;  // P_x through the foreshortening
-    coef_i.col(1) = -w * sh.col(kV);
-    coef_i.col(2) = -w * sh.col(kW);
-    coef_i.col(3) = -w * sh.col(kPhi);
-    coef_i.col(4) = w * sh.col(kWx);
-    coef_i.col(5) = -w * sh.col(kVx);
-    G.setZero();
-    accumulate(kst, cs, coef_s, G);
-    accumulate(ki, ci, coef_i, G);
-    if (opt_.aerodynamics) {
-      for (int i = 0; i < 3; ++i) coef_a.col(i) = G_ * coef_i.col(i);
-      for (int i = 3; i < 6; ++i) coef_a.col(i) = gq * coef_i.col(i);
-      coef_a.col(6).setZero();  // Q is an output for the augmented states, not a load
-      accumulate(ka, ca, coef_a, G);
+    // The station's basis vectors (column block n of ws.basis).
+    double* bn = ws.basis.data() + static_cast<Eigen::Index>(n) * kBasis * m_;
+    for (int a = 0; a < kBasis; ++a) {
+      double* dst = bn + a * m_;
+      const double* src = kShapeOfBasis[a] >= 0 ? sh.col(kShapeOfBasis[a]).data()
+                          : a == B_Sy           ? Sy.data()
+                          : a == B_Syd          ? Syd.data()
+                                                : Sydd.data();
+      std::copy(src, src + m_, dst);
     }
-    Eigen::RowVectorXd Gq;  // dQ/dlocal of this station (parameter Jacobians, aerodynamics on)
-    if (pj) {
-      accumulate_theta(kst, cs, coef_s, pj->R_theta);
-      accumulate_theta(ki, ci, coef_i, pj->R_theta);
-      if (opt_.aerodynamics) {
-        accumulate_theta(ka, ca, coef_a, pj->R_theta);
-        const int nj = ka.n_jac;
-        Gq = Eigen::RowVectorXd::Zero(kLocals);
-        for (int j = 0; j < nj; ++j) {
-          const int loc = ka.local_of_col[static_cast<std::size_t>(j)];
-          const int th = ka.theta_of_col[static_cast<std::size_t>(j)];
-          const double dq = ca.jac[static_cast<std::size_t>(AeroOut::Q * nj + j)];
-          if (loc >= 0) Gq(loc) += dq;
-          else if (th >= 0) pj->Q_theta(static_cast<Eigen::Index>(n), th) += dq;
-          if (j == ka.h_col && opt_.aero == AeroModel::unsteady)
-            for (int i = 0; i < 6; ++i)
-              pj->R_H.col(static_cast<Eigen::Index>(n)) += coef_a.col(i) * ca.jac[static_cast<std::size_t>(i * nj + j)];
-          if ((j == ka.hts_col || j == ka.qts_col) && opt_.aero == AeroModel::typical_section)
-            for (int i = 0; i < 6; ++i)
-              pj->R_TS.col(j == ka.hts_col ? 0 : 1) += coef_a.col(i) * ca.jac[static_cast<std::size_t>(i * nj + j)];
-        }
+    // Scalars: acc(col, basis) = sum over outputs projecting onto that basis vector of factor * dout/dcol.
+    double acc[kAccCols * kBasis] = {};
+    accumulate(kst, cs, ts, kStructBasis, kStructSign, w, 0, 6, acc);
+    accumulate(ki, ci, ti, kLoadBasis, kLoadSign, w, 0, 6, acc);
+    if (opt_.aerodynamics) {
+      // Loads P = P_i + Gamma P_a, q = q_i + bR Gamma q_a: the force and moment rows separately.
+      accumulate(ka, ca, ta, kLoadBasis, kLoadSign, w * G_, 0, 3, acc);
+      accumulate(ka, ca, ta, kLoadBasis, kLoadSign, w * gq, 3, 6, acc);
+    }
+    // W_q (column block n) = b K_q: per basis column c, the local's accumulated column times its factor.
+    const Eigen::Index ldw = ws.W.rows();
+    for (int q = 0; q < 3; ++q) {
+      for (int c = 0; c < kBasis; ++c) {
+        const ChainEntry& ce = kChain[q][c];
+        if (ce.local < 0) continue;
+        const double g = ce.ax_factor == 0.0 ? 1.0 : ce.ax_factor * ax;
+        double coef[kBasis];
+        for (int a = 0; a < kBasis; ++a) coef[a] = g * acc[ce.local * kBasis + a];
+        double* dst = ws.W.data() + (static_cast<Eigen::Index>(n) * kBasis + c) * ldw + q * m_;
+        std::fill(dst, dst + m_, 0.0);
+        combine(bn, m_, coef, dst);
       }
     }
     // Direct dependence of the tension term on y: d/dy_j (P_x (S y)_k) = P_x S_kj.
     out.R_y += w * sl.P[0] * s.S;
-    // Chain through the locals: dlocal/dy, dlocal/dy*, dlocal/dy**.
-    const double ax = opt_.axial_displacement ? 1.0 : 0.0;
-    L.setZero();
-    L.row(L_v) = sh.col(kV).transpose(), L.row(L_w) = sh.col(kW).transpose(), L.row(L_phi) = sh.col(kPhi).transpose();
-    L.row(L_vx) = sh.col(kVx).transpose(), L.row(L_wx) = sh.col(kWx).transpose();
-    L.row(L_vxx) = sh.col(kVxx).transpose(), L.row(L_wxx) = sh.col(kWxx).transpose();
-    L.row(L_phix) = sh.col(kPhix).transpose();
-    L.row(L_u) = -ax * Sy.transpose();
-    L.row(L_ud) = -ax * Syd.transpose();
-    L.row(L_udd) = -ax * Sydd.transpose();
-    out.R_y += G * L;
-    if (Gq.size() > 0) pj->Q_y.row(static_cast<Eigen::Index>(n)) = Gq * L;
-    L.setZero();
-    L.row(L_vd) = sh.col(kV).transpose(), L.row(L_wd) = sh.col(kW).transpose(), L.row(L_phid) = sh.col(kPhi).transpose();
-    L.row(L_vxd) = sh.col(kVx).transpose(), L.row(L_wxd) = sh.col(kWx).transpose();
-    L.row(L_ud) = -ax * Sy.transpose();
-    L.row(L_udd) = -2.0 * ax * Syd.transpose();
-    out.R_yd += G * L;
-    if (Gq.size() > 0) pj->Q_yd.row(static_cast<Eigen::Index>(n)) = Gq * L;
-    L.setZero();
-    L.row(L_vdd) = sh.col(kV).transpose(), L.row(L_wdd) = sh.col(kW).transpose(), L.row(L_phidd) = sh.col(kPhi).transpose();
-    L.row(L_vxdd) = sh.col(kVx).transpose(), L.row(L_wxdd) = sh.col(kWx).transpose();
-    L.row(L_udd) = -ax * Sy.transpose();
-    out.R_ydd += G * L;
-    if (Gq.size() > 0) pj->Q_ydd.row(static_cast<Eigen::Index>(n)) = Gq * L;
+    if (pj) {
+      for (int th = 0; th < 3; ++th) combine(bn, m_, acc + (kThetaCol + th) * kBasis, pj->R_theta.col(th).data());
+      if (opt_.aero == AeroModel::unsteady)
+        combine(bn, m_, acc + kHCol * kBasis, pj->R_H.col(static_cast<Eigen::Index>(n)).data());
+      if (opt_.aero == AeroModel::typical_section) {
+        combine(bn, m_, acc + kHtsCol * kBasis, pj->R_TS.col(0).data());
+        combine(bn, m_, acc + kQtsCol * kBasis, pj->R_TS.col(1).data());
+      }
+      if (opt_.aerodynamics) {
+        // dQ/dlocal of this station through the chain: Q_q row n = sum_c g dQ/dlocal(q, c) b_c^T.
+        const int nj = ka.n_jac;
+        double gqv[kLocals] = {};
+        for (int j = 0; j < nj; ++j) {
+          const int loc = ka.local_of_col[static_cast<std::size_t>(j)];
+          const int th = ka.theta_of_col[static_cast<std::size_t>(j)];
+          const double dq = ca.jac[static_cast<std::size_t>(AeroOut::Q * nj + j)];
+          if (loc >= 0) gqv[loc] += dq;
+          else if (th >= 0) pj->Q_theta(static_cast<Eigen::Index>(n), th) += dq;
+        }
+        Eigen::MatrixXd* Qq[3] = {&pj->Q_y, &pj->Q_yd, &pj->Q_ydd};
+        for (int q = 0; q < 3; ++q) {
+          double coef[kBasis] = {};
+          for (int c = 0; c < kBasis; ++c) {
+            const ChainEntry& ce = kChain[q][c];
+            if (ce.local >= 0) coef[c] = (ce.ax_factor == 0.0 ? 1.0 : ce.ax_factor * ax) * gqv[ce.local];
+          }
+          double row[64];
+          if (m_ > 64) throw std::logic_error("BladeModel::evaluate: more than 64 modes");
+          std::fill(row, row + m_, 0.0);
+          combine(bn, m_, coef, row);
+          for (int k = 0; k < m_; ++k) (*Qq[q])(static_cast<Eigen::Index>(n), k) = row[k];
+        }
+      }
+    }
   }
+  if (!jacobians) return;
+  // The sum over the stations, all three quantities at once: one GEMM (3m x kBasis ns) (kBasis ns x m).
+  ws.RR.noalias() = ws.W * ws.basis.transpose();
+  out.R_y += ws.RR.topRows(m_);
+  out.R_yd += ws.RR.middleRows(m_, m_);
+  out.R_ydd += ws.RR.bottomRows(m_);
 }
 
 void finite_difference_jacobians(const BladeModel& model, const Eigen::VectorXd& y0, const Eigen::VectorXd& yd0,
