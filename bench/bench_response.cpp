@@ -16,6 +16,8 @@
 #include "hhc/response/periodic.hpp"
 #include "hhc/structure/modes.hpp"
 
+#include "generated/interface.hpp"
+
 namespace {
 
 using namespace hhc;
@@ -54,7 +56,7 @@ void response_floquet(benchmark::State& state, response::JacobianMode mode, int 
   long fl_rhs = 0;
   for (auto _ : state) {
     auto r = response::solve_periodic(model, f.ctl(), ro, labels);
-    if (!r.converged) state.SkipWithError("response did not converge");
+    if (!r.converged) state.SkipWithError(("response did not converge: " + r.failure).c_str());
     iterations = r.iterations;
     if (full) {
       response::AugmentedFloquet af;
@@ -115,7 +117,7 @@ void solver_scaling(benchmark::State& state, response::PeriodicSolver solver) {
   long evaluations = 0;
   for (auto _ : state) {
     auto r = response::solve_periodic(model, f.ctl(), ro, labels);
-    if (!r.converged) state.SkipWithError("response did not converge");
+    if (!r.converged) state.SkipWithError(("response did not converge: " + r.failure).c_str());
     iterations = r.iterations;
     evaluations = r.model_evaluations + r.rhs_evaluations;
     benchmark::DoNotOptimize(r.floquet.data());
@@ -126,8 +128,9 @@ void solver_scaling(benchmark::State& state, response::PeriodicSolver solver) {
 void BM_Response_HarmonicBalance(benchmark::State& s) { solver_scaling(s, response::PeriodicSolver::harmonic_balance); }
 void BM_Response_Quasilinearization(benchmark::State& s) { solver_scaling(s, response::PeriodicSolver::quasilinearization); }
 
-// One model evaluation with the Jacobians and the parameter Jacobians (what a collocation point of the
-// harmonic balance costs), and without (a residual only).
+// One model evaluation: arg 0 a residual only; 1 with the Jacobians and the parameter Jacobians (what a
+// collocation point of the harmonic balance and a full-linearization table point cost); 2 with the
+// Jacobians R_y, R_y*, R_y** only (a B(psi) table point of the quasilinearization and the frozen-H Floquet).
 void BM_Evaluate(benchmark::State& state) {
   const auto& f = fixture();
   const auto mm = f.rotor.model(8 * kDeg, response::ModelOptions{});
@@ -137,11 +140,69 @@ void BM_Evaluate(benchmark::State& state) {
   const std::vector<double> H(model.stations().size(), 0.01);
   response::Evaluation ev;
   response::ParameterJacobians pj;
-  const bool jac = state.range(0) != 0;
+  const bool jac = state.range(0) != 0, with_pj = state.range(0) == 1;
   for (auto _ : state) {
-    model.evaluate(y, yd, ydd, 0.7, f.ctl(), H, jac, ev, 0.0, jac ? &pj : nullptr);
+    model.evaluate(y, yd, ydd, 0.7, f.ctl(), H, jac, ev, 0.0, with_pj ? &pj : nullptr);
     benchmark::DoNotOptimize(ev.R.data());
   }
+}
+
+// The floor of one evaluation: the generated kernels alone (inertia, structural and unsteady
+// aerodynamics, arg 1: with their Jacobians, 0: loads only) at every station of the model of BM_Evaluate,
+// inputs gathered once outside the timed loop: no gathering, projection or residual.
+void BM_EvaluateKernelsOnly(benchmark::State& state) {
+  namespace hk = hhc::kernels;
+  namespace ks = hk::spec;
+  const auto& f = fixture();
+  const auto mm = f.rotor.model(8 * kDeg, response::ModelOptions{});
+  const auto& st = mm.model->stations();
+  const bool jac = state.range(0) != 0;
+  auto inputs = [&](const auto& symbols, const response::Station& s) {
+    std::vector<double> in;
+    for (hk::Symbol q : symbols) {
+      double v = 0.01;  // states and their derivatives
+      switch (q) {
+        case hk::Symbol::psi: v = 0.7; break;
+        case hk::Symbol::x0: v = s.x0; break;
+        case hk::Symbol::theta_G: v = 8 * kDeg + s.twist; break;
+        case hk::Symbol::mu: v = 0.3; break;
+        case hk::Symbol::lambda: v = 0.02; break;
+        case hk::Symbol::Rbar: v = mm.model->Rbar(); break;
+        case hk::Symbol::bR: v = mm.model->bR(); break;
+        case hk::Symbol::e1: v = mm.model->e1(); break;
+        case hk::Symbol::beta_p: v = mm.model->beta_p(); break;
+        case hk::Symbol::x_A: v = s.x_A; break;
+        case hk::Symbol::m: v = s.m; break;
+        case hk::Symbol::x_I: v = s.x_I; break;
+        case hk::Symbol::I_m2: v = s.I_m2; break;
+        case hk::Symbol::I_m3: v = s.I_m3; break;
+        case hk::Symbol::EI_lag: v = s.EI_lag; break;
+        case hk::Symbol::EI_flap: v = s.EI_flap; break;
+        case hk::Symbol::GJ: v = s.GJ; break;
+        case hk::Symbol::k_nc: case hk::Symbol::s_rf: case hk::Symbol::Q_TS: v = 1.0; break;
+        default: break;
+      }
+      in.push_back(v);
+    }
+    return in;
+  };
+  std::vector<std::vector<double>> ia, ii, is;
+  for (const auto& s : st) {
+    ia.push_back(inputs(ks::aero_unsteady::in_symbols, s));
+    ii.push_back(inputs(ks::inertia::in_symbols, s));
+    is.push_back(inputs(ks::structural::in_symbols, s));
+  }
+  double out[16], J[16 * 64];
+  for (auto _ : state) {
+    for (std::size_t n = 0; n < st.size(); ++n) {
+      ks::inertia::fn(ii[n].data(), out, jac ? J : nullptr);
+      ks::structural::fn(is[n].data(), out, jac ? J : nullptr);
+      ks::aero_unsteady::fn(ia[n].data(), out, jac ? J : nullptr);
+      benchmark::DoNotOptimize(out[0]);
+      benchmark::DoNotOptimize(J[0]);
+    }
+  }
+  state.counters["stations"] = static_cast<double>(st.size());
 }
 
 void BM_HubLoads(benchmark::State& state) {
@@ -176,6 +237,7 @@ BENCHMARK(BM_ResponseFloquet_Analytic_NoTable)->Unit(benchmark::kMillisecond)->M
       ->Unit(benchmark::kMillisecond)
 HHC_SCALING(BM_Response_HarmonicBalance);
 HHC_SCALING(BM_Response_Quasilinearization);
-BENCHMARK(BM_Evaluate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Evaluate)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvaluateKernelsOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HubLoads)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -409,22 +409,32 @@ struct Workspace {
   }
 };
 
-// acc[col * kBasis + basis(o)] += f sign(o) d out_o / d in_col over the kernel's Jacobian columns,
-// for the outputs o0 <= o < o1.
-void accumulate(const Bound& k, const Call& c, const int* col_target, const int* basis, const double* sign, double f,
-                int o0, int o1, double* acc) {
-  const int nj = k.n_jac;
+// One term of the scalar accumulation: acc[to] += w coef jac[from] (coef: the output's sign in the
+// virtual work times 1, Gamma or bR Gamma). The list of a kernel's terms is built once per
+// evaluation from its Jacobian columns and outputs, so the station loop is a dense pass over it.
+struct Term {
+  int from, to;
+  double coef;
+};
+constexpr int kMaxTerms = 7 * 64;
+
+// Append the terms of outputs o0 <= o < o1 of kernel k (col_target: accumulator column of each Jacobian
+// column, -1: unused).
+int add_terms(const Bound& k, const int* col_target, const int* basis, const double* sign, double f, int o0, int o1,
+              Term* terms, int n) {
   for (int o = o0; o < o1; ++o) {
-    const int b = basis[o];
-    if (b < 0) continue;
-    const double fo = f * sign[o];
-    const double* row = c.jac.data() + o * nj;
-    for (int j = 0; j < nj; ++j) {
-      const int t = col_target[j];
-      if (t < 0 || row[j] == 0.0) continue;
-      acc[t * kBasis + b] += fo * row[j];
+    if (basis[o] < 0) continue;
+    for (int j = 0; j < k.n_jac; ++j) {
+      if (col_target[j] < 0) continue;
+      if (n >= kMaxTerms) throw std::logic_error("BladeModel::evaluate: too many Jacobian terms for the workspace");
+      terms[n++] = Term{o * k.n_jac + j, col_target[j] * kBasis + basis[o], f * sign[o]};
     }
   }
+  return n;
+}
+
+inline void accumulate(const Term* terms, int n, const double* jac, double w, double* acc) {
+  for (int i = 0; i < n; ++i) acc[terms[i].to] += (w * terms[i].coef) * jac[terms[i].from];
 }
 
 // dst (m-vector) += sum_a coef[a] basis.col(a) over the nonzero coefficients.
@@ -503,12 +513,19 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
   };
   constexpr int kMaxJac = 64;
   int ti[kMaxJac], ts[kMaxJac], ta[kMaxJac];
+  Term term_s[kMaxTerms], term_i[kMaxTerms], term_a[kMaxTerms];
+  int n_s = 0, n_i = 0, n_a = 0;
   if (jacobians) {
     if (ki.n_jac > kMaxJac || kst.n_jac > kMaxJac || ka.n_jac > kMaxJac)
       throw std::logic_error("BladeModel::evaluate: a kernel has more Jacobian columns than the workspace");
     targets(ki, ti);
     targets(kst, ts);
     targets(ka, ta);
+    n_s = add_terms(kst, ts, kStructBasis, kStructSign, 1.0, 0, 6, term_s, 0);
+    n_i = add_terms(ki, ti, kLoadBasis, kLoadSign, 1.0, 0, 6, term_i, 0);
+    // Loads P = P_i + Gamma P_a, q = q_i + bR Gamma q_a: the force and moment rows separately.
+    n_a = add_terms(ka, ta, kLoadBasis, kLoadSign, G_, 0, 3, term_a, 0);
+    n_a = add_terms(ka, ta, kLoadBasis, kLoadSign, gq, 3, 6, term_a, n_a);
   }
   for (std::size_t n = 0; n < st_.size(); ++n) {
     const Station& s = st_[n];
@@ -600,13 +617,9 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
     }
     // Scalars: acc(col, basis) = sum over outputs projecting onto that basis vector of factor * dout/dcol.
     double acc[kAccCols * kBasis] = {};
-    accumulate(kst, cs, ts, kStructBasis, kStructSign, w, 0, 6, acc);
-    accumulate(ki, ci, ti, kLoadBasis, kLoadSign, w, 0, 6, acc);
-    if (opt_.aerodynamics) {
-      // Loads P = P_i + Gamma P_a, q = q_i + bR Gamma q_a: the force and moment rows separately.
-      accumulate(ka, ca, ta, kLoadBasis, kLoadSign, w * G_, 0, 3, acc);
-      accumulate(ka, ca, ta, kLoadBasis, kLoadSign, w * gq, 3, 6, acc);
-    }
+    accumulate(term_s, n_s, cs.jac.data(), w, acc);
+    accumulate(term_i, n_i, ci.jac.data(), w, acc);
+    if (opt_.aerodynamics) accumulate(term_a, n_a, ca.jac.data(), w, acc);
     // W_q (column block n) = b K_q: per basis column c, the local's accumulated column times its factor.
     const Eigen::Index ldw = ws.W.rows();
     for (int q = 0; q < 3; ++q) {
