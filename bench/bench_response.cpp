@@ -38,12 +38,13 @@ const Fixture& fixture() {
 
 void response_floquet(benchmark::State& state, response::JacobianMode mode, int tabulate,
                       response::Linearization lin = response::Linearization::frozen_H, int gauss_per_element = 8,
-                      response::ResponseOptions::AugmentedIntegrator integ = response::ResponseOptions::AugmentedIntegrator::structured) {
+                      response::ResponseOptions::AugmentedIntegrator integ = response::ResponseOptions::AugmentedIntegrator::structured,
+                      int modes = -1) {
   const auto& f = fixture();
   response::ModelOptions mo;
   mo.aero = response::AeroModel::unsteady;
   mo.gauss_per_element = gauss_per_element;
-  const auto mm = f.rotor.model(8 * kDeg, mo);
+  const auto mm = modes > 0 ? f.rotor.model(8 * kDeg, mo, 5, modes) : f.rotor.model(8 * kDeg, mo);  // 5: the case's elements
   const response::BladeModel& model = *mm.model;
   response::ResponseOptions ro;
   ro.jacobian = mode;
@@ -93,6 +94,12 @@ void BM_ResponseFloquet_Full_GaussPerElement(benchmark::State& s) {
 }
 void BM_ResponseFloquet_FrozenH_GaussPerElement(benchmark::State& s) {
   response_floquet(s, response::JacobianMode::analytic, 65, response::Linearization::frozen_H, static_cast<int>(s.range(0)));
+}
+// Growth with modes (range 0: 4, 6, 8, 12) of response + Floquet with the full linearization (the case's
+// 5 elements x 8 Gauss points: 2m + 80 Floquet states).
+void BM_ResponseFloquet_Full_Modes(benchmark::State& s) {
+  response_floquet(s, response::JacobianMode::analytic, 65, response::Linearization::full, 8,
+                   response::ResponseOptions::AugmentedIntegrator::structured, static_cast<int>(s.range(0)));
 }
 void BM_ResponseFloquet_FD(benchmark::State& s) { response_floquet(s, response::JacobianMode::fd, 65); }
 void BM_ResponseFloquet_Analytic_NoTable(benchmark::State& s) { response_floquet(s, response::JacobianMode::analytic, 0); }
@@ -220,6 +227,7 @@ BENCHMARK(BM_ResponseFloquet_Analytic)->Unit(benchmark::kMillisecond)->MinTime(2
 BENCHMARK(BM_ResponseFloquet_Full)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_Full_GaussPerElement)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ResponseFloquet_FrozenH_GaussPerElement)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ResponseFloquet_Full_Modes)->Arg(4)->Arg(6)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ResponseFloquet_FD)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_Analytic_NoTable)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 // {modes, harmonics, elements}: the point (6, 5, case's 5) first, then one parameter varied.

@@ -392,23 +392,6 @@ constexpr double kLoadSign[7] = {1, -1, -1, -1, 1, -1, 0};
 constexpr int kThetaCol = kLocals, kHCol = kLocals + 3, kHtsCol = kLocals + 4, kQtsCol = kLocals + 5,
               kAccCols = kLocals + 6;
 
-// Per thread (a BladeModel is shared by the threads of `hhcsim run --jobs`), reused by every
-// evaluation: no heap allocation once the sizes are reached.
-struct Workspace {
-  Call ci, cs, ca, ck;
-  Eigen::VectorXd d0, d1, d2, Sy, Syd, Sydd;
-  Eigen::MatrixXd basis;  // m x kBasis ns: the stations' basis vectors
-  Eigen::MatrixXd W;      // 3m x kBasis ns: (b K_y; b K_y*; b K_y**) of each station
-  Eigen::MatrixXd RR;     // 3m x m: W B^T
-  void size(int m, int ns) {
-    if (basis.rows() != m || basis.cols() != kBasis * ns) {
-      basis = Eigen::MatrixXd::Zero(m, kBasis * ns);
-      W = Eigen::MatrixXd::Zero(3 * m, kBasis * ns);  // the columns no chain entry writes stay zero
-      RR.resize(3 * m, m);
-    }
-  }
-};
-
 // One term of the scalar accumulation: acc[to] += w coef jac[from] (coef: the output's sign in the
 // virtual work times 1, Gamma or bR Gamma). The list of a kernel's terms is built once per
 // evaluation from its Jacobian columns and outputs, so the station loop is a dense pass over it.
@@ -417,6 +400,24 @@ struct Term {
   double coef;
 };
 constexpr int kMaxTerms = 7 * 64;
+
+// Per thread (a BladeModel is shared by the threads of `hhcsim run --jobs`), reused by every
+// evaluation: no heap allocation once the sizes are reached.
+struct Workspace {
+  Call ci, cs, ca, ck;
+  Eigen::VectorXd d0, d1, d2, Sy, Syd, Sydd;
+  Eigen::MatrixXd basis;  // m x kBasis ns: the stations' basis vectors
+  Eigen::MatrixXd W;      // 3m x kBasis ns: (b K_y; b K_y*; b K_y**) of each station
+  Eigen::MatrixXd RR;     // 3m x m: W B^T
+  Term term_s[kMaxTerms], term_i[kMaxTerms], term_a[kMaxTerms];  // the accumulation terms of each kernel
+  void size(int m, int ns) {
+    if (basis.rows() != m || basis.cols() != kBasis * ns) {
+      basis = Eigen::MatrixXd::Zero(m, kBasis * ns);
+      W = Eigen::MatrixXd::Zero(3 * m, kBasis * ns);  // the columns no chain entry writes stay zero
+      RR.resize(3 * m, m);
+    }
+  }
+};
 
 // Append the terms of outputs o0 <= o < o1 of kernel k (col_target: accumulator column of each Jacobian
 // column, -1: unused).
@@ -513,7 +514,7 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
   };
   constexpr int kMaxJac = 64;
   int ti[kMaxJac], ts[kMaxJac], ta[kMaxJac];
-  Term term_s[kMaxTerms], term_i[kMaxTerms], term_a[kMaxTerms];
+  Term *term_s = ws.term_s, *term_i = ws.term_i, *term_a = ws.term_a;
   int n_s = 0, n_i = 0, n_a = 0;
   if (jacobians) {
     if (ki.n_jac > kMaxJac || kst.n_jac > kMaxJac || ka.n_jac > kMaxJac)
