@@ -234,8 +234,8 @@ TEST(ResponseModel, LinearizationEqualsFiniteElementMatrices) {
   EXPECT_LT(dk2, dk1 / 50 + 1e-12);
 }
 
-// The projection of the kernel Jacobians onto the modes (BladeModel::evaluate, docs/response.md
-// section 10a) in every branch it has: each aerodynamic model, implicit and ordered loads, the
+// The projection of the kernel Jacobians onto the modes (BladeModel::evaluate, docs/performance.md
+// section "The linearization") in every branch it has: each aerodynamic model, implicit and ordered loads, the
 // reverse-flow switch of 4.29, the axial displacement off, and a mode count other than the case's
 // (not the H predictor: its Jacobian keeps dloads/dH fixed, a Newton approximation by design). R_y, R_y*, R_y** against central differences of the same residual
 // (finite_difference_jacobians), the pitch columns R_theta against a uniform pitch change and, for

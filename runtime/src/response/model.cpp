@@ -353,7 +353,7 @@ void call(const Bound& k, const double* station, bool jacobians, Call& c) {
   k.fn(c.in.data(), c.out.data(), jacobians ? c.jac.data() : nullptr);
 }
 
-// The projection of the kernel Jacobians onto the modes (docs/response.md section 10a).
+// The projection of the kernel Jacobians onto the modes (docs/performance.md, section "The linearization").
 //
 // At a station every virtual displacement and every chain-rule row is one of kBasis m-vectors, the
 // station's basis b: the mode-shape columns v, w, phi, v_x, w_x, v_xx, w_xx, phi_x and the
