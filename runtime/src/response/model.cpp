@@ -358,7 +358,7 @@ void call(const Bound& k, const double* station, bool jacobians, Call& c) {
 // At a station every virtual displacement and every chain-rule row is one of kBasis m-vectors, the
 // station's basis b: the mode-shape columns v, w, phi, v_x, w_x, v_xx, w_xx, phi_x and the
 // foreshortening vectors S y, S y*, S y** (u = -y.S y / 2). A kernel output o projects onto one basis
-// vector with a scalar factor (out_basis, the signs and weights of the virtual work), and a local
+// vector with a scalar factor (kStructBasis, kLoadBasis: the signs and weights of the virtual work), and a local
 // (an input the kernel differentiates) is one basis vector times a scalar in each of dR/dy, dR/dy*,
 // dR/dy** (kChain). So
 //   dR/dy^(q) = sum_stations  b  K_q  b^T,   K_q(a, c) = sum_o [basis(o) = a] f_o  d out_o / d local(q, c) g(q, c),
@@ -405,7 +405,7 @@ constexpr int kMaxTerms = 7 * 64;
 // evaluation: no heap allocation once the sizes are reached.
 struct Workspace {
   Call ci, cs, ca, ck;
-  Eigen::VectorXd d0, d1, d2, Sy, Syd, Sydd;
+  Eigen::VectorXd d0, d1, d2, Sy, Syd, Sydd, qrow;
   Eigen::MatrixXd basis;  // m x kBasis ns: the stations' basis vectors
   Eigen::MatrixXd W;      // 3m x kBasis ns: (b K_y; b K_y*; b K_y**) of each station
   Eigen::MatrixXd RR;     // 3m x m: W B^T
@@ -663,11 +663,9 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
             const ChainEntry& ce = kChain[q][c];
             if (ce.local >= 0) coef[c] = (ce.ax_factor == 0.0 ? 1.0 : ce.ax_factor * ax) * gqv[ce.local];
           }
-          double row[64];
-          if (m_ > 64) throw std::logic_error("BladeModel::evaluate: more than 64 modes");
-          std::fill(row, row + m_, 0.0);
-          combine(bn, m_, coef, row);
-          for (int k = 0; k < m_; ++k) (*Qq[q])(static_cast<Eigen::Index>(n), k) = row[k];
+          ws.qrow.setZero(m_);
+          combine(bn, m_, coef, ws.qrow.data());
+          Qq[q]->row(static_cast<Eigen::Index>(n)) = ws.qrow.transpose();
         }
       }
     }
