@@ -362,6 +362,10 @@ def define_jobs(J, quick):
                 csvname = f"tip72_{c}_{a}.csv" if abs(mu - 0.4) < 1e-9 else None
                 J.add(f"r72_{c}_{a}_{mu:.2f}", "hhcsim", ["response", case(c), "--mu", str(mu), "--trim", "flap",
                                                         "--aero", a, "--json"], csv=csvname, may_fail=True)
+                if a == "typical-section":  # the typical station's states frozen (H_TS, Q_TS held)
+                    J.add(f"r72_{c}_{a}_{mu:.2f}_frozen", "hhcsim", ["response", case(c), "--mu", str(mu), "--trim", "flap",
+                                                                   "--aero", a, "--linearize", "frozen-H", "--json"],
+                          may_fail=True)
     # candidates for the unsteady/QS vertical-shear ratio (9.3): QS without apparent mass, and
     # copies of the soft-in-plane case with another (unstated) section inertia k_m2
     J.add("r3_qs_0.3", "hhcsim", ["response", case("soft_inplane"), "--mu", "0.3", "--aero", "quasisteady", "--json"])
@@ -484,6 +488,22 @@ def v_ch72(J, V, R, figs, figdir):
             cells.append("no periodic solution" if p[1] is None else f"{p[1]:+.4f}{' (real)' if p[3] else ''}")
         rows.append(f"| {mu:.2f} | " + " | ".join(cells) + " |")
     V["ch72.table"] = "\n".join(rows)
+
+    # The first mu with any unstable structural exponent (not only the first flap), typical section,
+    # with each linearization: (mu, label) or None.
+    def any_onset(c, suffix):
+        vac = vacuum_names(J.j(f"modes_{c}"))
+        for mu in MU_TS:
+            d = J.j(f"r72_{c}_typical-section_{mu:.2f}{suffix}")
+            if not (d and d.get("converged")):
+                return f"{mu:.2f} (no periodic solution)"
+            e = max(d["floquet"], key=lambda x: x["real"])
+            if e["real"] >= 0:
+                return f"{mu:.2f} ({vac.get(e['mode'], 'mode %d' % e['mode'])}, {e['real']:+.4f} + {abs(e['imag']):.2f} i)"
+        return "none up to 0.50"
+    for c, key in (("torsionally_stiff", "stiff"), ("soft_inplane", "soft")):
+        V[f"ch72.any_ts_{key}"] = any_onset(c, "")
+        V[f"ch72.any_ts_{key}_frozen"] = any_onset(c, "_frozen")
 
     def on(k):
         return "none up to 0.50" if onset[k] is None else f"{onset[k]:.2f}"

@@ -419,9 +419,10 @@ int floquet_rhs(sunrealtype t, N_Vector Z, N_Vector Zd, void* user) {
 
 }  // namespace
 
-bool augmented_floquet(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
-                       const ResponseOptions& opt, double rtol, const std::vector<std::string>& labels,
-                       AugmentedFloquet& out) {
+namespace {
+bool augmented_floquet_once(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
+                            const ResponseOptions& opt, double rtol, const std::vector<std::string>& labels,
+                            AugmentedFloquet& out) {
   const auto t_start = std::chrono::steady_clock::now();
   FloquetData d;
   d.model = &model, d.controls = &c, d.y = &y, d.H = &H, d.opt = &opt;
@@ -601,7 +602,36 @@ bool augmented_floquet(const BladeModel& model, const Controls& c, const Fourier
   renumber_stations(d.aero, all);
   split_exponents(all, out.structural, out.aerodynamic);
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  // A sanity check, never a partial result: every mode keeps its pair of resolved exponents. A
+  // strongly non-normal transition matrix (the typical section near Q_TS = 0, where the lift factor
+  // H_TS/Q_TS is singular) leaves the smaller multipliers below the integration's resolution.
+  if (static_cast<int>(out.structural.size()) != 2 * m) {
+    out.failure = "the full-linearization Floquet analysis resolved " + std::to_string(out.structural.size()) + " of the " +
+                  std::to_string(2 * m) + " structural exponents (multipliers below the resolution " +
+                  std::to_string(resolve_floor) + " of the integration: the transition matrix is too non-normal)";
+    out.resolution_limited = true;
+    return false;
+  }
   return true;
+}
+}  // namespace
+
+bool augmented_floquet(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
+                       const ResponseOptions& opt, double rtol, const std::vector<std::string>& labels,
+                       AugmentedFloquet& out) {
+  // Structured integrator: when structural multipliers fall below the resolution, the error bound
+  // is tightened by 1e-3 (at most twice, not below 1e-12) before the analysis is declared lost.
+  ResponseOptions o = opt;
+  double spent = 0.0;
+  for (int attempt = 0;; ++attempt) {
+    out = AugmentedFloquet{};
+    const bool ok = augmented_floquet_once(model, c, y, H, o, rtol, labels, out);
+    spent += out.time_s;
+    out.time_s = spent;
+    const bool structured = o.augmented_integrator == ResponseOptions::AugmentedIntegrator::structured;
+    if (ok || !out.resolution_limited || !structured || attempt == 2 || o.augmented_tolerance <= 1e-12) return ok;
+    o.augmented_tolerance = std::max(1e-12, o.augmented_tolerance * 1e-3);
+  }
 }
 
 bool full_floquet(const BladeModel& model, const Controls& c, const ResponseOptions& opt,

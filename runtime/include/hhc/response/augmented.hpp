@@ -129,7 +129,9 @@ AugmentedHover solve_hover_full(const BladeModel& model, const Controls& control
 // blockwise (augmented_apply_coupling), error-controlled by Richardson extrapolation
 // (floquet_integrator.hpp, opt.augmented_tolerance); `cvode` CVODE Adams with the right-hand side
 // augmented_apply at the tolerance rtol (the reference). Returns false with `failure` set when the
-// integration fails or does not reach its error bound.
+// integration fails or does not reach its error bound, or when fewer than 2m structural exponents
+// are resolved (then after tightening the structured integrator's bound by 1e-3, twice at most:
+// resolution_limited).
 struct AugmentedFloquet {
   Eigen::MatrixXd transition;                  // n x n
   std::vector<AugmentedExponent> structural, aerodynamic;
@@ -138,6 +140,9 @@ struct AugmentedFloquet {
   double error_estimate = 0.0;    // structured integrator: its Richardson estimate (relative)
   double time_s = 0.0;
   std::string failure;
+  // false with this set: some structural multipliers are below the integration's resolution (after
+  // the structured integrator tightened its bound by up to 1e-6): a lost eigenproblem, not a result.
+  bool resolution_limited = false;
 };
 // rtol: CVODE relative tolerance (integrator cvode: the last one of the quasilinearization; absolute 1e-3 rtol).
 bool augmented_floquet(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
