@@ -476,7 +476,10 @@ def v_ch72(J, V, R, figs, figdir):
                     imag0 = len(fl) > 1 and max(fl) - min(fl) > 1e-9  # split into a real pair
                     pts.append((mu, f1, l1, imag0, max(e["real"] for e in d["floquet"])))
                 else:
-                    pts.append((mu, None, None, None, None))
+                    # A converged periodic response whose Floquet analysis failed is not "no periodic solution".
+                    fail = (d or {}).get("diagnostics", {}).get("failure", "")
+                    lost = "augmented transition matrix" in fail or "structural exponents" in fail
+                    pts.append((mu, None, None, "floquet" if lost else None, None))
             data[(c, a)] = pts
             first = next((p for p in pts if p[1] is None or p[1] >= 0), None)
             onset[(c, a)] = first[0] if first else None
@@ -485,7 +488,8 @@ def v_ch72(J, V, R, figs, figdir):
         for key in (("torsionally_stiff", "typical-section"), ("torsionally_stiff", "unsteady"),
                     ("soft_inplane", "typical-section"), ("soft_inplane", "unsteady")):
             p = data[key][mu_i]
-            cells.append("no periodic solution" if p[1] is None else f"{p[1]:+.4f}{' (real)' if p[3] else ''}")
+            cells.append(("Floquet analysis failed" if p[3] == "floquet" else "no periodic solution") if p[1] is None
+                         else f"{p[1]:+.4f}{' (real)' if p[3] else ''}")
         rows.append(f"| {mu:.2f} | " + " | ".join(cells) + " |")
     V["ch72.table"] = "\n".join(rows)
 
@@ -496,7 +500,9 @@ def v_ch72(J, V, R, figs, figdir):
         for mu in MU_TS:
             d = J.j(f"r72_{c}_typical-section_{mu:.2f}{suffix}")
             if not (d and d.get("converged")):
-                return f"{mu:.2f} (no periodic solution)"
+                fail = (d or {}).get("diagnostics", {}).get("failure", "")
+                lost = "augmented transition matrix" in fail or "structural exponents" in fail
+                return f"{mu:.2f} ({'Floquet analysis failed' if lost else 'no periodic solution'})"
             e = max(d["floquet"], key=lambda x: x["real"])
             if e["real"] >= 0:
                 return f"{mu:.2f} ({vac.get(e['mode'], 'mode %d' % e['mode'])}, {e['real']:+.4f} + {abs(e['imag']):.2f} i)"
@@ -512,7 +518,8 @@ def v_ch72(J, V, R, figs, figdir):
     V["ch72.onset_u_stiff"] = on(("torsionally_stiff", "unsteady"))
     V["ch72.onset_u_soft"] = on(("soft_inplane", "unsteady"))
     V["ch72.report_onset"] = f"{R['ts_onset_mu']['value']}"
-    V["ch72.nosol"] = "; ".join(f"{c}, {a}: " + (", ".join(f"{p[0]:.2f}" for p in pts if p[1] is None) or "none")
+    V["ch72.nosol"] = "; ".join(f"{c}, {a}: " + (", ".join(f"{p[0]:.2f}" + (" (Floquet analysis failed)" if p[3] == "floquet" else "")
+                                                          for p in pts if p[1] is None) or "none")
                                 for (c, a), pts in data.items())
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     for (c, a), pts in data.items():

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <complex>
 #include <limits>
 #include <tuple>
@@ -21,6 +22,16 @@
 #include <stdexcept>
 
 namespace hhc::response {
+
+namespace {
+// A number for a message: three significant digits in scientific notation (std::to_string's fixed
+// six decimals print 1e-9 as 0.000000).
+std::string sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3e", v);
+  return b;
+}
+}  // namespace
 
 const char* to_string(Linearization l) { return l == Linearization::full ? "full" : "frozen-H"; }
 
@@ -495,7 +506,7 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
     else if (!info.converged) {
       ok = false;
       out.failure = "the structured integration of the augmented transition matrix did not reach its error bound (" +
-                    std::to_string(info.error_estimate) + " > " + std::to_string(tol) + " at " +
+                    sci(info.error_estimate) + " > " + sci(tol) + " at " +
                     std::to_string(info.steps) + " steps)";
     }
   } else {
@@ -608,7 +619,7 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   if (static_cast<int>(out.structural.size()) != 2 * m) {
     out.failure = "the full-linearization Floquet analysis resolved " + std::to_string(out.structural.size()) + " of the " +
                   std::to_string(2 * m) + " structural exponents (multipliers below the resolution " +
-                  std::to_string(resolve_floor) + " of the integration: the transition matrix is too non-normal)";
+                  sci(resolve_floor) + " of the integration: the transition matrix is too non-normal)";
     out.resolution_limited = true;
     return false;
   }
