@@ -92,6 +92,11 @@ class Jobs:
             except json.JSONDecodeError as e:
                 r["rc"] = 1
                 r["stderr"] += f"\ndossier.py: output is not JSON: {e}"
+        elif pj and p.returncode == 3:  # converged false: keep the diagnostics (J.failure), never as a result
+            try:
+                r["failure"] = json.loads(p.stdout).get("diagnostics", {}).get("failure", "")
+            except (json.JSONDecodeError, AttributeError):
+                pass
         return name, r
 
     def run_all(self, nproc):
@@ -118,6 +123,11 @@ class Jobs:
     def j(self, name):
         r = self.res.get(name)
         return r.get("json") if r else None
+
+    def failure(self, name):
+        """The diagnostics' failure text of a run that exited 3 ('' otherwise)."""
+        r = self.res.get(name)
+        return r.get("failure", "") if r else ""
 
 
 # --------------------------------------------------------------------------------------------
@@ -477,7 +487,7 @@ def v_ch72(J, V, R, figs, figdir):
                     pts.append((mu, f1, l1, imag0, max(e["real"] for e in d["floquet"])))
                 else:
                     # A converged periodic response whose Floquet analysis failed is not "no periodic solution".
-                    fail = (d or {}).get("diagnostics", {}).get("failure", "")
+                    fail = J.failure(n)
                     lost = "augmented transition matrix" in fail or "structural exponents" in fail
                     pts.append((mu, None, None, "floquet" if lost else None, None))
             data[(c, a)] = pts
@@ -500,7 +510,7 @@ def v_ch72(J, V, R, figs, figdir):
         for mu in MU_TS:
             d = J.j(f"r72_{c}_typical-section_{mu:.2f}{suffix}")
             if not (d and d.get("converged")):
-                fail = (d or {}).get("diagnostics", {}).get("failure", "")
+                fail = J.failure(f"r72_{c}_typical-section_{mu:.2f}{suffix}")
                 lost = "augmented transition matrix" in fail or "structural exponents" in fail
                 return f"{mu:.2f} ({'Floquet analysis failed' if lost else 'no periodic solution'})"
             e = max(d["floquet"], key=lambda x: x["real"])
