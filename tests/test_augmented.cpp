@@ -33,6 +33,16 @@ struct SoftHover {
     c.lambda = 0.05;
   }
 };
+// The largest distance in the complex plane from an exponent of `ref` to the nearest one of `got`.
+double worst_nearest(const std::vector<AugmentedExponent>& ref, const std::vector<AugmentedExponent>& got) {
+  double worst = 0.0;
+  for (const auto& e : ref) {
+    double best = 1e9;
+    for (const auto& g : got) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
 }  // namespace
 
 // R_H and Q_y, Q_y*, Q_y** (ParameterJacobians) against central differences of the same kernels
@@ -248,13 +258,8 @@ TEST(Augmented, StructuredFloquetMatchesTightCvode) {
     rc.rtol_min = 1e-11;
     ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rc, 1e-11, s.labels, ref)) << ref.failure;
     ASSERT_EQ(fast.structural.size(), ref.structural.size());
-    double worst = 0.0;
-    for (const auto& e : ref.structural) {
-      double best = 1e9;
-      for (const auto& g : fast.structural) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
-      worst = std::max(worst, best);
-      EXPECT_LT(best, 1e-7) << "structural exponent " << e.real << " " << e.imag << " (" << e.dominant << ")";
-    }
+    const double worst = worst_nearest(ref.structural, fast.structural);
+    EXPECT_LT(worst, 1e-7) << "structural exponents, structured vs CVODE";
     int compared = 0;
     double worst_aero = 0.0;
     for (const auto& g : fast.aerodynamic) {
@@ -376,12 +381,7 @@ TEST(Augmented, TypicalSectionFloquet) {
   rc.rtol_min = 1e-11;
   ASSERT_TRUE(augmented_floquet(model, c, frozen.y, frozen.H_TS, rc, 1e-11, s.labels, ref)) << ref.failure;
   ASSERT_EQ(fast.structural.size(), ref.structural.size());
-  double worst = 0.0;
-  for (const auto& e : ref.structural) {
-    double best = 1e9;
-    for (const auto& g : fast.structural) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
-    worst = std::max(worst, best);
-  }
+  const double worst = worst_nearest(ref.structural, fast.structural);
   EXPECT_LT(worst, 1e-7);
   // Same branches in both linearizations, and the structural exponents differ (the states matter).
   double moved = 0.0;
