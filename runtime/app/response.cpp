@@ -291,10 +291,10 @@ void print_aero_summary(const std::vector<response::AugmentedExponent>& v) {
                            v.size(), it->real, it->station, it->station_x);
 }
 
-// Hover: the unsteady model only (the typical section has no hover analysis); forward flight: the
-// unsteady and the typical-section model (docs/stability.md).
-bool full_linearization(const SimOptions& o, bool hover) {
-  return o.linearize == "full" && (o.aero == "unsteady" || (!hover && o.aero == "typical-section"));
+// The requested linearization; the library applies it where the model has aerodynamic states and
+// records what it applied (HoverSolution / ResponseSolution::linearization).
+response::Linearization linearization(const SimOptions& o) {
+  return o.linearize == "full" ? response::Linearization::full : response::Linearization::frozen_H;
 }
 
 // Stability of a converged solution: the largest real part (per rev) of the Floquet exponents or
@@ -347,9 +347,8 @@ int run_hover(const SimOptions& o) {
   if (!trimmed.method.empty() && !trimmed.t.converged) return report_trim_failure(o, trimmed, o.mu);
   response::HoverOptions ho;
   ho.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
-  const bool full = full_linearization(o, true);
-  const auto hs = b.rotor->hover(b.controls, model_options(o), ho,
-                                 full ? response::Linearization::full : response::Linearization::frozen_H);
+  const auto hs = b.rotor->hover(b.controls, model_options(o), ho, linearization(o));
+  const bool full = hs.linearization == response::Linearization::full;
   const auto& r = hs.result;
   nlohmann::ordered_json j;
   j["case"] = o.case_file;
@@ -419,9 +418,8 @@ int run_response(const SimOptions& o) {
   const bool warm = trimmed.t.trims_reported && trimmed.t.y.rows() == rc.discretization.modes &&
                     trimmed.t.y.harmonics() == ro.harmonics;
   if (warm && o.convergence == "norm") ro.tolerance = std::min(ro.tolerance, trim::FullTrimOptions{}.inner_tolerance);
-  const bool full = full_linearization(o, false);
-  const auto rs = b.rotor->response(b.controls, model_options(o), ro, warm ? &trimmed.t.y : nullptr,
-                                    full ? response::Linearization::full : response::Linearization::frozen_H);
+  const auto rs = b.rotor->response(b.controls, model_options(o), ro, warm ? &trimmed.t.y : nullptr, linearization(o));
+  const bool full = rs.linearization == response::Linearization::full;
   const auto& r = rs.result;
   const auto& aug = rs.augmented;
   nlohmann::ordered_json j;

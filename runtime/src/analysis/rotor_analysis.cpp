@@ -169,16 +169,15 @@ StabilitySolution RotorAnalysis::stability(const ResponseSolution& s, const resp
     return out;
   }
   if (linearization == response::Linearization::full) {
+    // The same pass as RotorAnalysis::response, on a copy of the frozen-H solution.
+    response::ResponseResult rf = r;
     response::AugmentedFloquet aug;
-    const double rtol = response::next_rtol(r, options);  // as RotorAnalysis::response
-    const auto& H = aero == response::AeroModel::typical_section ? r.H_TS : r.H;
-    if (!response::augmented_floquet(*s.modal.model, s.controls, r.y, H, options, rtol, s.modal.labels, aug)) {
+    if (!response::full_floquet(*s.modal.model, s.controls, options, s.modal.labels, rf, aug)) {
       out.failure = aug.failure;
       return out;
     }
-    response::place_full_on_branches(*s.modal.model, s.controls, r.y, H, options, s.modal.labels, aug.structural);
     out.converged = true;
-    for (const auto& e : aug.structural) out.structural.push_back(e);
+    out.structural = std::move(rf.floquet);
     out.aerodynamic = std::move(aug.aerodynamic);
     return out;
   }

@@ -131,7 +131,7 @@ bool NonlinearPlant::solve(const response::Controls& ctl, const Eigen::VectorXd&
   response::ResponseOptions ro = opt_.response;
   if (full) ro.floquet = false;  // replaced by the full linearization's below
   r = response::solve_periodic(*modal_.model, ctl, ro, modal_.labels, init, modal_.weights);
-  if (full && r.converged) {
+  if (full) {  // (nothing when the response did not converge)
     response::AugmentedFloquet aug;
     response::full_floquet(*modal_.model, ctl, ro, modal_.labels, r, aug);
   }
