@@ -89,7 +89,8 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
     s->add_option("--harmonics", o.harmonics, "harmonics of the response (default: the case's)")->check(CLI::Range(1, 30));
     s->add_option("--max-iterations", o.max_iterations, "quasilinearization or Newton iterations")->check(CLI::Range(1, 1000));
     s->add_option("--solver", o.solver,
-                  "periodic solver: quasilinearization (the report's, section 3.4) | harmonic-balance (Newton on the harmonics)")
+                  "periodic solver: quasilinearization (the report's, section 3.4) | harmonic-balance (Newton on the harmonics; "
+                  "the full trim then by Newton with the exact harmonic-balance sensitivity, docs/trim.md)")
         ->check(CLI::IsMember({"quasilinearization", "harmonic-balance"}));
     s->add_option("--tabulate", o.tabulate, "azimuths per period at which B(psi), f(psi) are tabulated (0: none)")
         ->check(CLI::Range(0, 4001));
@@ -150,6 +151,8 @@ response::ResponseOptions response_options(const SimOptions& o, const Case& c) {
   ro.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
   ro.tabulate = o.tabulate;
   ro.verbose = o.verbose;
+  ro.solver = o.solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance
+                                             : response::PeriodicSolver::quasilinearization;
   return ro;
 }
 
@@ -182,7 +185,9 @@ nlohmann::ordered_json trim_json(const TrimOutcome& o, double mu) {
       {"method", o.method}, {"model", t.model}, {"mu", mu}, {"theta0_deg", t.x.theta0 / kDeg},
       {"theta1s_deg", t.x.theta1s / kDeg}, {"theta1c_deg", t.x.theta1c / kDeg}, {"lambda", t.x.lambda},
       {"alpha_deg", t.x.alpha / kDeg}, {"converged", t.converged}, {"residual_norm", t.residual_norm},
-      {"response_evaluations", t.evaluations}, {"accelerator_evaluations", t.accelerator_evaluations}};
+      {"response_evaluations", t.evaluations}, {"accelerator_evaluations", t.accelerator_evaluations},
+      {"algorithm", t.algorithm}};
+  if (t.algorithm == "newton-hb") j["newton_iterations"] = t.newton_iterations;
   // Only when the trim from momentum theory failed and continuation in mu reached it (docs/trim.md).
   if (!t.continuation.empty()) j["continuation_mu"] = t.continuation;
   return j;
@@ -411,8 +416,6 @@ int run_response(const SimOptions& o) {
   if (!trimmed.method.empty() && !trimmed.t.converged) return report_trim_failure(o, trimmed, o.mu);
   const Case& rc = b.rotor->rotor_case();
   response::ResponseOptions ro = response_options(o, rc);
-  ro.solver = o.solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance
-                                             : response::PeriodicSolver::quasilinearization;
   // A response trimmed on the reported model is converged to the trim's inner tolerance, from the
   // trim's last response, so that its loads satisfy the trim equations (checked below).
   const bool warm = trimmed.t.trims_reported && trimmed.t.y.rows() == rc.discretization.modes &&
@@ -587,6 +590,10 @@ void register_response(CLI::App& app, Action& action) {
                 "reported (default: the case's discretization, the model hhcsim response reports) | reduced "
                 "(the report's trim model of section 3.3.3.3)")
       ->check(CLI::IsMember({"reported", "reduced"}));
+  t->add_option("--solver", to->solver,
+                 "periodic solver of the full trim's responses: quasilinearization (default; accelerator + Broyden trim) | "
+                 "harmonic-balance (Newton trim with the exact harmonic-balance sensitivity, docs/trim.md)")
+      ->check(CLI::IsMember({"quasilinearization", "harmonic-balance"}));
   t->add_flag("--json", to->json, "print JSON to stdout");
   t->add_flag("--verbose", to->verbose, "progress on stderr");
   t->callback([to, &action]() { action = [to]() { return run_trim_command(*to); }; });

@@ -89,6 +89,7 @@ TrimSolution RotorAnalysis::trim(TrimMethod method, double mu, const trim::FullT
     t.failure = r.failure;
     t.CT = r.CT, t.CH = r.CH;
     t.model = "flap-trim model of section 3.3.2 (first flap mode, quasisteady): does not trim the reported model";
+    t.algorithm = "newton-fd";
     return t;
   }
   const bool reduced = options.trim_model == trim::TrimModel::reduced;
@@ -105,6 +106,8 @@ TrimSolution RotorAnalysis::trim(TrimMethod method, double mu, const trim::FullT
   t.accelerator_evaluations = r.accelerator_evaluations;
   t.y = r.y;
   t.continuation = r.continuation;
+  t.algorithm = method == TrimMethod::hover && !reduced ? "secant" : reduced ? "powell" : trim::to_string(r.algorithm);
+  t.newton_iterations = r.newton_iterations;
   return t;
 }
 

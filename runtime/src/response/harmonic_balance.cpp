@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 #include "hhc/response/floquet_integrator.hpp"
@@ -59,6 +60,118 @@ Eigen::MatrixXd h_operator(int nh, double k) {
 
 }  // namespace
 
+namespace detail {
+
+// The collocation of one model at NH harmonics and N azimuths, shared by the Newton solver and
+// HarmonicBalanceEquations: a pass over the azimuths at Y with given H samples (residual samples,
+// downwash samples and, on request, the Jacobians at each azimuth), the H samples implied by the
+// downwash of the last pass, and the Jacobian of the projected equations d Rc / d Y.
+struct Collocation {
+  Collocation(const BladeModel& md, int nh_, int N_)
+      : model(md), m(md.modes()), nh(nh_), nc(2 * nh_ + 1), N(N_), nx(md.modes() * (2 * nh_ + 1)), B(nh_, N_) {
+    const AeroModel aero = model.options().aero;
+    const bool aerodynamics = model.options().aerodynamics;
+    unsteady = aero == AeroModel::unsteady && aerodynamics;
+    ts_model = aero == AeroModel::typical_section && aerodynamics;
+    ns = static_cast<int>(model.stations().size());
+    ts = model.typical_station();
+    if (unsteady)
+      for (int s = 0; s < ns; ++s) W.push_back(B.E.transpose() * h_operator(nh, k_of(s)) * B.D);
+    if (ts_model) {
+      W.push_back(B.E.transpose() * h_operator(nh, k_of(ts)) * B.D);
+      Wq = B.E.transpose() * B.D;
+    }
+    nH = unsteady ? ns : ts_model ? 2 : 0;  // rows of the H samples
+    Rs.resize(m, N), Qs.resize(std::max(ns, 1), N), Mj.resize(m, nx), Hstar.resize(nH, N);
+    Ry.resize(static_cast<std::size_t>(N)), Ryd.resize(static_cast<std::size_t>(N)), Rydd.resize(static_cast<std::size_t>(N));
+    RH.resize(static_cast<std::size_t>(N));
+    Qy.resize(static_cast<std::size_t>(N)), Qyd.resize(static_cast<std::size_t>(N)), Qydd.resize(static_cast<std::size_t>(N));
+  }
+  double k_of(int s) const { return (model.stations()[static_cast<std::size_t>(s)].x0 + model.e1()) / model.bR(); }
+
+  const BladeModel& model;
+  int m, nh, nc, N, nx;
+  Basis B;
+  bool unsteady = false, ts_model = false;
+  int ns = 0, ts = 0, nH = 0;
+  // Collocation-to-collocation maps: H_s(psi_j) = sum_k W_s(j, k) Q_s(psi_k); Q_TS = Wq Q_ts (the fit).
+  std::vector<Eigen::MatrixXd> W;
+  Eigen::MatrixXd Wq;
+  Eigen::MatrixXd Rs, Qs, Mj, Hstar;
+  std::vector<Eigen::MatrixXd> Ry, Ryd, Rydd, RH, Qy, Qyd, Qydd;
+  std::vector<Eigen::MatrixXd> dH;  // dH/dY at each azimuth, per H row (N x nx), from the last jacobian()
+  Evaluation ev;
+  ParameterJacobians pj;
+  Eigen::VectorXd y, yd, ydd;
+  std::vector<double> Hv;
+  long evaluations = 0;
+
+  // One pass over the collocation azimuths at Y with the H samples Hold.
+  void pass(const Eigen::MatrixXd& Y, const Eigen::MatrixXd& Hold, const Controls& controls, bool jac) {
+    for (int j = 0; j < N; ++j) {
+      const double psi = 2 * M_PI * j / N;
+      y.noalias() = Y * B.E.col(j);
+      yd.noalias() = Y * B.E1.col(j);
+      ydd.noalias() = Y * B.E2.col(j);
+      Hv.assign(Hold.col(j).data(), Hold.col(j).data() + nH);
+      model.evaluate(y, yd, ydd, psi, controls, Hv, jac, ev, 0.0, jac ? &pj : nullptr);
+      ++evaluations;
+      Rs.col(j) = ev.R;
+      for (int s = 0; s < ns; ++s) Qs(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
+      if (!jac) continue;
+      Ry[static_cast<std::size_t>(j)] = ev.R_y;
+      Ryd[static_cast<std::size_t>(j)] = ev.R_yd;
+      Rydd[static_cast<std::size_t>(j)] = ev.R_ydd;
+      RH[static_cast<std::size_t>(j)] = unsteady ? pj.R_H : ts_model ? pj.R_TS : Eigen::MatrixXd();
+      Qy[static_cast<std::size_t>(j)] = pj.Q_y;
+      Qyd[static_cast<std::size_t>(j)] = pj.Q_yd;
+      Qydd[static_cast<std::size_t>(j)] = pj.Q_ydd;
+    }
+  }
+  // H samples implied by the Q samples of the last pass (into Hstar).
+  void implied_h() {
+    if (unsteady)
+      for (int s = 0; s < ns; ++s) Hstar.row(s) = Qs.row(s) * W[static_cast<std::size_t>(s)].transpose();
+    if (ts_model) {
+      Hstar.row(0) = Qs.row(ts) * W[0].transpose();
+      Hstar.row(1) = Qs.row(ts) * Wq.transpose();
+    }
+  }
+  // Jacobian d Rc / d Y of the last pass with Jacobians, Y vectorized column-major (x[k + m c] = Y(k, c));
+  // also dH (dH/dY per H row).
+  void jacobian(Eigen::MatrixXd& J) {
+    J.setZero(nx, nx);
+    dH.assign(static_cast<std::size_t>(nH), Eigen::MatrixXd());
+    if (nH > 0) {
+      const int qrows = unsteady ? ns : 1;
+      for (int r = 0; r < qrows; ++r) {
+        const int s = unsteady ? r : ts;
+        Eigen::MatrixXd Z(N, nx);  // d Q_s(psi_k) / dY
+        for (int k = 0; k < N; ++k)
+          for (int c = 0; c < nc; ++c)
+            Z.block(k, c * m, 1, m) = Qy[static_cast<std::size_t>(k)].row(s) * B.E(c, k) +
+                                      Qyd[static_cast<std::size_t>(k)].row(s) * B.E1(c, k) +
+                                      Qydd[static_cast<std::size_t>(k)].row(s) * B.E2(c, k);
+        if (unsteady) {
+          dH[static_cast<std::size_t>(s)].noalias() = W[static_cast<std::size_t>(s)] * Z;
+        } else {
+          dH[0].noalias() = W[0] * Z;
+          dH[1].noalias() = Wq * Z;
+        }
+      }
+    }
+    for (int j = 0; j < N; ++j) {
+      for (int c = 0; c < nc; ++c)
+        Mj.middleCols(c * m, m) = Ry[static_cast<std::size_t>(j)] * B.E(c, j) + Ryd[static_cast<std::size_t>(j)] * B.E1(c, j) +
+                                  Rydd[static_cast<std::size_t>(j)] * B.E2(c, j);
+      for (int r = 0; r < nH; ++r) Mj.noalias() += RH[static_cast<std::size_t>(j)].col(r) * dH[static_cast<std::size_t>(r)].row(j);
+      for (int c = 0; c < nc; ++c) J.middleRows(c * m, m) += B.D(c, j) * Mj;
+    }
+  }
+};
+
+}  // namespace detail
+
 ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& controls, const ResponseOptions& opt,
                                       const std::vector<std::string>& labels, const FourierSeries* initial,
                                       const std::vector<double>& /*weights: unused (identification by participation)*/) {
@@ -71,24 +184,11 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
                   std::to_string(nh) + ")";
     return res;
   }
-  const Basis B(nh, N);
-  const AeroModel aero = model.options().aero;
-  const bool aerodynamics = model.options().aerodynamics;
-  const bool unsteady = aero == AeroModel::unsteady && aerodynamics;
-  const bool ts_model = aero == AeroModel::typical_section && aerodynamics;
-  const int ns = static_cast<int>(model.stations().size());
-  const int ts = model.typical_station();
-  auto k_of = [&](int s) { return (model.stations()[static_cast<std::size_t>(s)].x0 + model.e1()) / model.bR(); };
-  // Collocation-to-collocation maps: H_s(psi_j) = sum_k W_s(j, k) Q_s(psi_k); Q_TS = Wq Q_ts (the fit).
-  std::vector<Eigen::MatrixXd> W;
-  Eigen::MatrixXd Wq;
-  if (unsteady)
-    for (int s = 0; s < ns; ++s) W.push_back(B.E.transpose() * h_operator(nh, k_of(s)) * B.D);
-  if (ts_model) {
-    W.push_back(B.E.transpose() * h_operator(nh, k_of(ts)) * B.D);
-    Wq = B.E.transpose() * B.D;
-  }
-  const int nH = unsteady ? ns : ts_model ? 2 : 0;  // rows of the H samples
+  detail::Collocation col(model, nh, N);
+  const Basis& B = col.B;
+  const bool unsteady = col.unsteady, ts_model = col.ts_model;
+  const int ns = col.ns, ts = col.ts, nH = col.nH;
+  auto k_of = [&](int s) { return col.k_of(s); };
 
   Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(m, nc);
   if (initial && initial->rows() == m && initial->harmonics() == nh) Y = initial->c;
@@ -97,49 +197,23 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
   bool h_initialized = false;
 
   const int nx = m * nc;
-  Eigen::MatrixXd Rs(m, N), Qs(std::max(ns, 1), N), J(nx, nx), Mj(m, nx), Hstar(nH, N);
-  std::vector<Eigen::MatrixXd> Ry(N), Ryd(N), Rydd(N), RH(N);
-  std::vector<Eigen::MatrixXd> Qy(N), Qyd(N), Qydd(N);
-  Evaluation ev;
-  ParameterJacobians pj;
-  Eigen::VectorXd y, yd, ydd;
-  std::vector<double> Hv;
+  Eigen::MatrixXd J(nx, nx);
+  Eigen::MatrixXd& Rs = col.Rs;
+  Eigen::MatrixXd& Qs = col.Qs;
+  Eigen::MatrixXd& Hstar = col.Hstar;
+  std::vector<Eigen::MatrixXd>& RH = col.RH;
   double jac_time = 0.0;
   auto magnitudes = [&](const Eigen::MatrixXd& c) { return FourierSeries{c}.magnitudes(); };
 
   // One pass over the collocation azimuths at Y with the H samples Hold.
   auto pass = [&](bool jac) {
     const auto t0 = Clock::now();
-    for (int j = 0; j < N; ++j) {
-      const double psi = 2 * M_PI * j / N;
-      y.noalias() = Y * B.E.col(j);
-      yd.noalias() = Y * B.E1.col(j);
-      ydd.noalias() = Y * B.E2.col(j);
-      Hv.assign(Hold.col(j).data(), Hold.col(j).data() + nH);
-      model.evaluate(y, yd, ydd, psi, controls, Hv, jac, ev, 0.0, jac ? &pj : nullptr);
-      ++res.model_evaluations;
-      Rs.col(j) = ev.R;
-      for (int s = 0; s < ns; ++s) Qs(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
-      if (!jac) continue;
-      Ry[static_cast<std::size_t>(j)] = ev.R_y;
-      Ryd[static_cast<std::size_t>(j)] = ev.R_yd;
-      Rydd[static_cast<std::size_t>(j)] = ev.R_ydd;
-      RH[static_cast<std::size_t>(j)] = unsteady ? pj.R_H : ts_model ? pj.R_TS : Eigen::MatrixXd();
-      Qy[static_cast<std::size_t>(j)] = pj.Q_y;
-      Qyd[static_cast<std::size_t>(j)] = pj.Q_yd;
-      Qydd[static_cast<std::size_t>(j)] = pj.Q_ydd;
-    }
+    col.pass(Y, Hold, controls, jac);
+    res.model_evaluations = col.evaluations;
     jac_time += seconds(t0);
   };
   // H samples implied by the Q samples of the last pass.
-  auto implied_h = [&]() {
-    if (unsteady)
-      for (int s = 0; s < ns; ++s) Hstar.row(s) = Qs.row(s) * W[static_cast<std::size_t>(s)].transpose();
-    if (ts_model) {
-      Hstar.row(0) = Qs.row(ts) * W[0].transpose();
-      Hstar.row(1) = Qs.row(ts) * Wq.transpose();
-    }
-  };
+  auto implied_h = [&]() { col.implied_h(); };
 
   // Backtracking (lazy, so a good Newton step costs nothing extra): the residual of an iterate is
   // known only at the next Jacobian pass; when it is not finite or larger than the residual before
@@ -186,35 +260,9 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
     }
     alpha = 1.0;
     halvings = 0;
-    // Jacobian d Rc / d Y, Y vectorized column-major (x[k + m c] = Y(k, c)).
-    J.setZero();
-    // dH/dY at each azimuth: per H row, N x nx.
-    std::vector<Eigen::MatrixXd> dH(static_cast<std::size_t>(nH));
-    if (nH > 0) {
-      const int qrows = unsteady ? ns : 1;
-      for (int r = 0; r < qrows; ++r) {
-        const int s = unsteady ? r : ts;
-        Eigen::MatrixXd Z(N, nx);  // d Q_s(psi_k) / dY
-        for (int k = 0; k < N; ++k)
-          for (int c = 0; c < nc; ++c)
-            Z.block(k, c * m, 1, m) = Qy[static_cast<std::size_t>(k)].row(s) * B.E(c, k) +
-                                      Qyd[static_cast<std::size_t>(k)].row(s) * B.E1(c, k) +
-                                      Qydd[static_cast<std::size_t>(k)].row(s) * B.E2(c, k);
-        if (unsteady) {
-          dH[static_cast<std::size_t>(s)].noalias() = W[static_cast<std::size_t>(s)] * Z;
-        } else {
-          dH[0].noalias() = W[0] * Z;
-          dH[1].noalias() = Wq * Z;
-        }
-      }
-    }
-    for (int j = 0; j < N; ++j) {
-      for (int c = 0; c < nc; ++c)
-        Mj.middleCols(c * m, m) = Ry[static_cast<std::size_t>(j)] * B.E(c, j) + Ryd[static_cast<std::size_t>(j)] * B.E1(c, j) +
-                                  Rydd[static_cast<std::size_t>(j)] * B.E2(c, j);
-      for (int r = 0; r < nH; ++r) Mj.noalias() += RH[static_cast<std::size_t>(j)].col(r) * dH[static_cast<std::size_t>(r)].row(j);
-      for (int c = 0; c < nc; ++c) J.middleRows(c * m, m) += B.D(c, j) * Mj;
-    }
+    // Jacobian d Rc / d Y, Y vectorized column-major (x[k + m c] = Y(k, c)); dH/dY at each azimuth.
+    col.jacobian(J);
+    const std::vector<Eigen::MatrixXd>& dH = col.dH;
     Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
     const Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(Rc.data(), nx);
     const Eigen::VectorXd dx = lu.solve(rhs);
@@ -296,6 +344,33 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
   res.time_jacobian_s = jac_time;
   res.time_total_s = seconds(t_start);
   return res;
+}
+
+HarmonicBalanceEquations::HarmonicBalanceEquations(const BladeModel& model, int harmonics, int collocation) {
+  const int N = collocation > 0 ? collocation : default_collocation_points(harmonics);
+  if (N <= 2 * harmonics) throw std::invalid_argument("harmonic balance needs more than 2 NH collocation azimuths");
+  if (model.options().aero == AeroModel::typical_section && model.options().aerodynamics)
+    throw std::invalid_argument("HarmonicBalanceEquations: the typical-section model is not supported");
+  col_ = std::make_unique<detail::Collocation>(model, harmonics, N);
+}
+
+HarmonicBalanceEquations::~HarmonicBalanceEquations() = default;
+
+long HarmonicBalanceEquations::model_evaluations() const { return col_->evaluations; }
+
+Eigen::MatrixXd HarmonicBalanceEquations::residual(const Eigen::MatrixXd& Y, const Controls& controls,
+                                                   Eigen::MatrixXd* jacobian) {
+  detail::Collocation& c = *col_;
+  if (Y.rows() != c.m || Y.cols() != c.nc) throw std::invalid_argument("HarmonicBalanceEquations: Y has the wrong shape");
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(c.nH, c.N);
+  if (c.nH > 0) {
+    c.pass(Y, H, controls, false);  // the downwash of Y (independent of H)
+    c.implied_h();
+    H = c.Hstar;
+  }
+  c.pass(Y, H, controls, jacobian != nullptr);
+  if (jacobian) c.jacobian(*jacobian);
+  return c.Rs * c.B.D.transpose();
 }
 
 }  // namespace hhc::response

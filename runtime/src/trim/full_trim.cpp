@@ -1,5 +1,7 @@
 #include "hhc/trim/full_trim.hpp"
 
+#include "hhc/response/harmonic_balance.hpp"
+
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <fmt/format.h>
 
@@ -11,6 +13,9 @@
 namespace hhc::trim {
 
 const char* to_string(TrimModel m) { return m == TrimModel::reported ? "reported" : "reduced"; }
+const char* to_string(TrimAlgorithm a) {
+  return a == TrimAlgorithm::newton_hb ? "newton-hb" : a == TrimAlgorithm::quasi_newton ? "quasi-newton" : "automatic";
+}
 
 std::vector<double> trim_residuals(const Case& c, double mu, const TrimVariables& x, const hubloads::HubLoads& h) {
   const double CW = c.rotor.weight_coefficient, fA = c.rotor.fuselage_drag_area, hR = c.rotor.fuselage_offset;
@@ -232,6 +237,235 @@ void finish(FullTrimResult& res, const Evaluator& ev, const Eigen::VectorXd& x, 
   res.converged = f.allFinite() && res.residual_norm < tolerance;
 }
 
+
+// ---- Newton with the exact sensitivity of the harmonic-balance solution (TrimAlgorithm::newton_hb) ----
+
+// Coordinates of the modal basis `from` in the basis `to` (same elements): the least-squares map
+// T (m x m) of the finite-element vectors, phi_from ~ phi_to T, so that y_to = T y_from describes the
+// same displacement. For nearby collectives T = I + O(d theta_0) (the modes are continuous), and a
+// reordering or a change of sign or normalization of a mode between the two sets is a signed
+// permutation or a scaling in T: the sensitivity and the warm start never see a jump of the basis.
+Eigen::MatrixXd basis_map(const structure::ModeSet& from, const structure::ModeSet& to) {
+  const int m = from.size(), n = static_cast<int>(from.mode(0).dofs.size());
+  Eigen::MatrixXd A(n, m), B(n, m);
+  for (int k = 0; k < m; ++k) A.col(k) = from.mode(k).dofs, B.col(k) = to.mode(k).dofs;
+  return B.colPivHouseholderQr().solve(A);
+}
+
+struct HbPoint {
+  Eigen::VectorXd u;                 // lambda, theta0, theta1s, theta1c, alpha
+  response::ModalModel modal, hub_modal;
+  response::ResponseResult r;        // converged harmonic-balance response
+  hubloads::HubLoads loads;
+  Eigen::VectorXd f;                 // FT1..FT5 / C_W
+};
+
+// The reported model with harmonic-balance responses: converged responses and their trim
+// residuals, and the trim Jacobian by the sensitivity of the harmonic-balance solution.
+struct HbTrim {
+  HbTrim(const response::ModelSource& r, double m, const FullTrimOptions& oo, const ModelSpec& s, FullTrimResult& rs)
+      : rotor(r), c(r.rotor_case()), mu(m), o(oo), rep(s), res(rs) {
+    ro = o.response;
+    ro.solver = response::PeriodicSolver::harmonic_balance;
+    ro.harmonics = rep.harmonics;
+    ro.tolerance = o.inner_tolerance;
+    ro.convergence = response::Convergence::norm;
+    ro.floquet = false;
+    ro.verbose = false;
+  }
+  const response::ModelSource& rotor;
+  const Case& c;
+  double mu;
+  const FullTrimOptions& o;
+  ModelSpec rep;
+  FullTrimResult& res;  // counters and times
+  response::ResponseOptions ro;
+  std::string failure;
+  // Step of the differences of the collocation residual and of the hub loads at fixed Y (radians,
+  // inflow ratio). No inner solve is differenced, so only round-off bounds it from below (about
+  // 1e-16 / 1e-6 relative error of the derivatives) against a truncation error ~1e-6 relative.
+  static constexpr double h = 1e-6;
+
+  response::Controls controls(const Eigen::VectorXd& u) const {
+    response::Controls ctl = trimmed_controls(unpack(u), mu, c.rotor.blades);
+    ctl.hhc = o.hhc;
+    ctl.ibc = o.ibc;
+    return ctl;
+  }
+  void models(HbPoint& p) const {
+    p.modal = rotor.model(p.u(1), o.model, rep.elements, rep.modes);  // modes at theta_0 (3.3.3.4 step 2)
+    if (rep.hub_span_gauss_points > 0) {
+      response::ModelOptions mh = o.model;
+      mh.span_gauss_points = rep.hub_span_gauss_points;
+      p.hub_modal = rotor.model(p.u(1), mh, rep.elements, rep.modes);
+    }
+  }
+  // The trim residuals of the hub loads of harmonics Y at controls u on p's model; azimuths < 0:
+  // the reported quadrature.
+  Eigen::VectorXd residuals_at(const HbPoint& p, const Eigen::MatrixXd& Y, const Eigen::VectorXd& u,
+                               hubloads::HubLoads* out, int azimuths = -1) {
+    ++res.hub_load_evaluations;
+    const auto t = Clock::now();
+    response::ResponseResult r;
+    r.converged = true;
+    r.y = response::FourierSeries{Y};
+    hubloads::HubLoadOptions ho;
+    ho.azimuth_points = azimuths >= 0 ? azimuths : rep.hub_azimuth_points;
+    const auto hl = hubloads::compute_hub_loads(c, p.hub_modal.model ? *p.hub_modal.model : *p.modal.model, controls(u), r, ho);
+    if (out) *out = hl;
+    const auto v = trim_residuals(c, mu, unpack(u), hl);
+    res.time_hub_loads_s += seconds_since(t);
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), 5);
+  }
+  // A converged response at p.u from the warm start Y0 (coordinates in p's modal basis), its loads
+  // and residuals.
+  bool solve(HbPoint& p, const Eigen::MatrixXd* Y0) {
+    const auto t = Clock::now();
+    models(p);
+    ++res.response_evaluations;
+    const response::FourierSeries warm{Y0 ? *Y0 : Eigen::MatrixXd()};
+    p.r = response::solve_periodic(*p.modal.model, controls(p.u), ro, p.modal.labels, Y0 ? &warm : nullptr);
+    res.time_solves_s += seconds_since(t);
+    if (!p.r.converged) {
+      failure = "inner harmonic-balance response did not converge: " + p.r.failure;
+      return false;
+    }
+    p.f = residuals_at(p, p.r.y.c, p.u, &p.loads);
+    if (!p.f.allFinite()) {
+      failure = "trim residuals are not finite";
+      return false;
+    }
+    return true;
+  }
+  // At the converged point p: the sensitivity dY/du = -R_Y^-1 R_u (nx x 5, Y vectorized
+  // column-major) and the trim Jacobian J = dF/du along (dY/du_j, e_j).
+  bool jacobian(const HbPoint& p, Eigen::MatrixXd& J, Eigen::MatrixXd& dYdu) {
+    const auto t = Clock::now();
+    const double hub_before = res.time_hub_loads_s;
+    const int m = rep.modes, nc = 2 * rep.harmonics + 1, nx = m * nc;
+    const Eigen::MatrixXd& Y = p.r.y.c;
+    response::HarmonicBalanceEquations eq(*p.modal.model, rep.harmonics, ro.collocation);
+    Eigen::MatrixXd RY;
+    const Eigen::MatrixXd R0 = eq.residual(Y, controls(p.u), &RY);
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(RY);
+    J.resize(5, 5);
+    dYdu.resize(nx, 5);
+    // The loads of the differences with o.jacobian_hub_azimuths azimuths (the base point too, so
+    // that both sides of each difference use the same quadrature).
+    const int az = o.jacobian_hub_azimuths;
+    const Eigen::VectorXd f0 = az > 0 ? residuals_at(p, Y, p.u, nullptr, az) : p.f;
+    for (int j = 0; j < 5; ++j) {
+      HbPoint q;
+      q.u = p.u;
+      q.u(j) += h;
+      Eigen::MatrixXd Ru, T = Eigen::MatrixXd::Identity(m, m);
+      if (j == 1) {
+        // theta_0: the modes at theta_0 + h; T maps p's coordinates to theirs (the same
+        // displacement), T^T the virtual work back to p's coordinates.
+        models(q);
+        T = basis_map(*p.modal.modes, *q.modal.modes);
+        response::HarmonicBalanceEquations eqh(*q.modal.model, rep.harmonics, ro.collocation);
+        Ru = (T.transpose() * eqh.residual(T * Y, controls(q.u)) - R0) / h;
+      } else {
+        q.modal = p.modal, q.hub_modal = p.hub_modal;
+        Ru = (eq.residual(Y, controls(q.u)) - R0) / h;
+      }
+      const Eigen::VectorXd dy = -lu.solve(Eigen::Map<const Eigen::VectorXd>(Ru.data(), nx));
+      dYdu.col(j) = dy;
+      // dF/du_j: the loads at (T (Y + h dY/du_j), u + h e_j).
+      const Eigen::MatrixXd Yj = T * (Y + h * Eigen::Map<const Eigen::MatrixXd>(dy.data(), m, nc));
+      J.col(j) = (residuals_at(q, Yj, q.u, nullptr, az > 0 ? az : -1) - f0) / h;
+    }
+    res.time_sensitivity_s += seconds_since(t) - (res.time_hub_loads_s - hub_before);
+    if (!J.allFinite() || !dYdu.allFinite()) {
+      failure = "newton-hb trim: the trim Jacobian is not finite";
+      return false;
+    }
+    return true;
+  }
+};
+
+FullTrimResult newton_hb_trim(const response::ModelSource& rotor, double mu, const FullTrimOptions& o,
+                              const TrimVariables& x0, const ModelSpec& rep, FullTrimResult res) {
+  const auto t0 = Clock::now();
+  res.algorithm = TrimAlgorithm::newton_hb;
+  HbTrim hb(rotor, mu, o, rep, res);
+  auto log = [&](const std::string& what) {
+    if (o.verbose) std::cerr << "  newton-hb trim " << what << "\n";
+  };
+  auto finish_at = [&](const HbPoint& p, bool ok) {
+    res.x = unpack(p.u);
+    if (p.f.size() == 5) {
+      res.residuals.assign(p.f.data(), p.f.data() + 5);
+      res.residual_norm = p.f.norm();
+      res.CT = p.loads.CT, res.CH = p.loads.CH, res.CP = p.loads.CP;
+      res.y = p.r.y;
+    }
+    res.converged = ok && p.f.size() == 5 && p.f.allFinite() && res.residual_norm < o.tolerance;
+    if (!res.converged && res.failure.empty())
+      res.failure = hb.failure.empty() ? fmt::format("newton-hb trim: scaled residual {:.3e}", res.residual_norm) : hb.failure;
+    res.time_reported_s = seconds_since(t0);
+    return res;
+  };
+
+  HbPoint p;
+  p.u = pack(x0);
+  if (!hb.solve(p, nullptr)) return finish_at(p, false);
+  res.residual_history.push_back(p.f.norm());
+  log(fmt::format("start: scaled residual {:.3e}", p.f.norm()));
+  const double aim = 0.1 * o.tolerance;  // as the quasi-Newton trim: a margin of 10 for the reported response
+  const int m = rep.modes, nc = 2 * rep.harmonics + 1;
+  while (p.f.norm() >= aim) {
+    if (res.response_evaluations >= o.max_evaluations) {
+      hb.failure = fmt::format("newton-hb trim stopped with scaled residual {:.3e} after {} responses", p.f.norm(),
+                               res.response_evaluations);
+      return finish_at(p, false);
+    }
+    Eigen::MatrixXd J, dYdu;
+    if (!hb.jacobian(p, J, dYdu)) return finish_at(p, false);
+    ++res.newton_iterations;
+    res.jacobian = J;
+    Eigen::FullPivLU<Eigen::MatrixXd> jlu(J);
+    if (!jlu.isInvertible()) {
+      hb.failure = fmt::format("newton-hb trim: trim Jacobian singular (rank {} of 5)", jlu.rank());
+      return finish_at(p, false);
+    }
+    const Eigen::VectorXd du = jlu.solve(-p.f);
+    // Backtracking: the step halved up to 3 times until the residual norm decreases; each trial
+    // warm-started from the first-order prediction Y + dY/du t du, in the trial's modal basis.
+    bool accepted = false;
+    double t = 1.0;
+    HbPoint trial;
+    for (int ls = 0; ls < 4 && !accepted; ++ls, t *= 0.5) {
+      trial = HbPoint{};
+      trial.u = p.u + t * du;
+      hb.models(trial);
+      const Eigen::VectorXd dYv = dYdu * (t * du);
+      const Eigen::MatrixXd Ypred = basis_map(*p.modal.modes, *trial.modal.modes) *
+                                    (p.r.y.c + Eigen::Map<const Eigen::MatrixXd>(dYv.data(), m, nc));
+      if (!hb.solve(trial, &Ypred)) {
+        hb.failure.clear();  // an unconvergeable trial point: shorten the step
+        continue;
+      }
+      accepted = trial.f.norm() < p.f.norm();
+      log(fmt::format("iteration {} step {}: scaled residual {:.3e} ({} harmonic-balance iterations)",
+                      res.newton_iterations, t, trial.f.norm(), trial.r.iterations));
+    }
+    if (!accepted) {
+      hb.failure = fmt::format("newton-hb trim: no descent along the Newton step (scaled residual {:.3e})", p.f.norm());
+      return finish_at(p, false);
+    }
+    p = std::move(trial);
+    res.residual_history.push_back(p.f.norm());
+  }
+  return finish_at(p, true);
+}
+
+ModelSpec reported_spec(const Case& c, const FullTrimOptions& o) {
+  return {o.elements > 0 ? o.elements : c.discretization.elements, o.modes > 0 ? o.modes : c.discretization.modes,
+          o.harmonics > 0 ? o.harmonics : c.discretization.harmonics, 0, o.hub_span_gauss_points};
+}
+
 }  // namespace
 
 namespace {
@@ -269,9 +503,18 @@ FullTrimResult full_trim_from(const response::ModelSource& rotor, double mu, con
   }
 
   // The reported model.
-  ModelSpec rep{o.elements > 0 ? o.elements : c.discretization.elements, o.modes > 0 ? o.modes : c.discretization.modes,
-                o.harmonics > 0 ? o.harmonics : c.discretization.harmonics, 0, o.hub_span_gauss_points};
+  const ModelSpec rep = reported_spec(c, o);
   res.model_label = spec_label("reported model", rep);
+  const bool hb = o.response.solver == response::PeriodicSolver::harmonic_balance;
+  const TrimAlgorithm algorithm =
+      o.algorithm == TrimAlgorithm::automatic ? (hb ? TrimAlgorithm::newton_hb : TrimAlgorithm::quasi_newton) : o.algorithm;
+  if (algorithm == TrimAlgorithm::newton_hb) {
+    if (o.model.aero == response::AeroModel::typical_section) {
+      res.failure = "newton-hb trim: the typical-section model is not supported (quasisteady and unsteady only)";
+      return res;
+    }
+    return newton_hb_trim(rotor, mu, o, x0, rep, res);
+  }
   Evaluator ev(rotor, mu, o, rep);
 
   // 1. Accelerator: the reduced model with the lowest lag, flap and torsion modes. Its Powell
@@ -402,6 +645,19 @@ FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const Fu
   r.response_evaluations = evaluations, r.accelerator_evaluations = accelerator;
   r.continuation = path;
   return r;
+}
+
+bool trim_jacobian_hb(const response::ModelSource& rotor, double mu, const FullTrimOptions& o, const TrimVariables& x,
+                      Eigen::MatrixXd& J, Eigen::VectorXd* f, std::string* failure) {
+  FullTrimResult counters;
+  HbTrim hb(rotor, mu, o, reported_spec(rotor.rotor_case(), o), counters);
+  HbPoint p;
+  p.u = pack(x);
+  Eigen::MatrixXd dYdu;
+  const bool ok = hb.solve(p, nullptr) && hb.jacobian(p, J, dYdu);
+  if (f && p.f.size() == 5) *f = p.f;
+  if (failure) *failure = hb.failure;
+  return ok;
 }
 
 FullTrimResult hover_trim(const response::ModelSource& rotor, const FullTrimOptions& o) {

@@ -56,6 +56,11 @@ struct TrimSolution {
   int accelerator_evaluations = 0;    // responses of the reduced accelerator (full trim, reported model)
   response::FourierSeries y;          // the trim model's response at x (full trim; a warm start)
   std::vector<double> continuation;   // full trim reached by continuation in mu (trim::FullTrimResult)
+  // The algorithm that ran (docs/trim.md): "newton-fd" (flap trim), "secant" (hover trim),
+  // "powell" (the reduced trim), "quasi-newton" (accelerator + Broyden) or "newton-hb" (Newton with
+  // the harmonic-balance sensitivity) for the full trim on the reported model.
+  std::string algorithm;
+  int newton_iterations = 0;          // newton-hb: trim Jacobians computed
 };
 
 // A periodic response and the model it was solved on (for hub loads and shapes).

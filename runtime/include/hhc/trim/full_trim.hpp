@@ -42,6 +42,18 @@ struct TrimVariables {
 enum class TrimModel { reported, reduced };
 const char* to_string(TrimModel m);
 
+// How the reported-model trim is solved (docs/trim.md, "Trim algorithms"):
+//  - quasi_newton: the reduced-model accelerator (Powell), then Broyden on the reported model with
+//    forward-difference Jacobians of whole converged responses (any periodic solver);
+//  - newton_hb: Newton on the trim variables with the exact sensitivity of the harmonic-balance
+//    solution, dY/du = -R_Y^-1 R_u (R_Y the analytic harmonic-balance Jacobian, R_u by differences of
+//    the collocation residual at fixed Y, the modes recomputed for theta_0), and the trim Jacobian
+//    dF/du = F_Y dY/du + F_u by directional differences of the reported model's hub loads; each
+//    iterate a warm-started harmonic-balance solve (quasisteady and unsteady aerodynamics);
+//  - automatic: newton_hb when the response solver is harmonic balance, quasi_newton otherwise.
+enum class TrimAlgorithm { automatic, quasi_newton, newton_hb };
+const char* to_string(TrimAlgorithm a);
+
 struct FullTrimOptions {
   response::ModelOptions model;  // aerodynamics and loads of the trim model (= the reported model's)
   TrimModel trim_model = TrimModel::reported;
@@ -61,6 +73,11 @@ struct FullTrimOptions {
   // Jacobian (1e-5), and 1e-3 of the trim tolerance, so that the residuals of the converged response
   // are those of the trim to ~1e-9.
   double inner_tolerance = 1e-9;
+  TrimAlgorithm algorithm = TrimAlgorithm::automatic;  // reported-model trim only
+  // newton_hb: azimuths of the hub loads in the directional differences of the trim Jacobian
+  // (rounded up to a multiple of N_b; 0: the reported quadrature). Only the Jacobian: every residual
+  // that decides a step or convergence uses the reported quadrature (docs/trim.md).
+  int jacobian_hub_azimuths = 16;
   bool verbose = false;
   // Pitch inputs held fixed while the rotor is trimmed (re-trim with HHC / IBC, beyond the report;
   // radians, the HHC at N_b/rev). Zero: the report's trim.
@@ -87,6 +104,16 @@ struct FullTrimResult {
   // Non-empty when the trim from momentum theory failed and this trim was reached by continuation
   // in mu: the advance ratios trimmed in turn (the last is mu); the evaluations count all of them.
   std::vector<double> continuation;
+  // The algorithm that ran (quasi_newton or newton_hb; the reduced trim: quasi_newton, i.e. Powell).
+  TrimAlgorithm algorithm = TrimAlgorithm::quasi_newton;
+  // newton_hb: Newton iterations (trim Jacobians), hub-load evaluations, and the trim Jacobian
+  // dF/du (5 x 5, variables in the order lambda, theta0, theta1s, theta1c, alpha) of the last one.
+  int newton_iterations = 0;
+  int hub_load_evaluations = 0;
+  Eigen::MatrixXd jacobian;
+  // newton_hb: time in the harmonic-balance solves, the hub loads, and the sensitivity (R_Y, R_u,
+  // the modes at theta_0 + h) -- the parts of time_reported_s.
+  double time_solves_s = 0.0, time_hub_loads_s = 0.0, time_sensitivity_s = 0.0;
 };
 
 // The controls of trimmed variables at advance ratio mu: lambda, theta_0, theta_1s, theta_1c, no HHC,
@@ -99,6 +126,14 @@ response::Controls trimmed_controls(const TrimVariables& x, double mu, int blade
 // mu in steps of 0.05 from mu - 0.15 (each trim started from the previous; FullTrimResult::continuation).
 FullTrimResult full_trim(const response::ModelSource& rotor, double mu, const FullTrimOptions& o,
                          const TrimVariables* start = nullptr);
+
+// The trim Jacobian dF/du (5 x 5, variables lambda, theta0, theta1s, theta1c, alpha) of the
+// reported model at x by the sensitivity of its harmonic-balance solution (what TrimAlgorithm::newton_hb
+// uses): a converged harmonic-balance response at x (from zero), then R_Y, R_u and the directional
+// differences of the loads. f: the scaled residuals at x. False (and failure) when the response
+// does not converge.
+bool trim_jacobian_hb(const response::ModelSource& rotor, double mu, const FullTrimOptions& o, const TrimVariables& x,
+                      Eigen::MatrixXd& J, Eigen::VectorXd* f = nullptr, std::string* failure = nullptr);
 
 // FT1..FT5 / C_W (Eqns 3.18-3.22) of given hub loads at trim variables x.
 std::vector<double> trim_residuals(const Case& c, double mu, const TrimVariables& x, const hubloads::HubLoads& h);
