@@ -101,6 +101,31 @@ void BM_ResponseFloquet_Full_Modes(benchmark::State& s) {
   response_floquet(s, response::JacobianMode::analytic, 65, response::Linearization::full, 8,
                    response::ResponseOptions::AugmentedIntegrator::structured, static_cast<int>(s.range(0)));
 }
+// Response + full-linearization Floquet as the product runs it (response::full_floquet after the periodic
+// solver; arg 0: quasilinearization, the default; 1: harmonic balance), the issue-15 point (6 modes,
+// 5 harmonics, the case's 5 elements x 8 Gauss points, unsteady, mu = 0.3: 92 Floquet states).
+void BM_ResponseFloquet_Full_Solver(benchmark::State& state) {
+  const auto& f = fixture();
+  response::ModelOptions mo;
+  mo.aero = response::AeroModel::unsteady;
+  const auto mm = f.rotor.model(8 * kDeg, mo);
+  const response::BladeModel& model = *mm.model;
+  response::ResponseOptions ro;
+  ro.solver = state.range(0) != 0 ? response::PeriodicSolver::harmonic_balance : response::PeriodicSolver::quasilinearization;
+  ro.floquet = false;  // the full-linearization analysis replaces the frozen-H one
+  int iterations = 0, steps = 0;
+  for (auto _ : state) {
+    auto r = response::solve_periodic(model, f.ctl(), ro, mm.labels);
+    response::AugmentedFloquet af;
+    if (!response::full_floquet(model, f.ctl(), ro, mm.labels, r, af))
+      state.SkipWithError(("response or full Floquet failed: " + r.failure).c_str());
+    iterations = r.iterations;
+    steps = af.steps;
+    benchmark::DoNotOptimize(r.floquet.data());
+  }
+  state.counters["iterations"] = iterations;
+  state.counters["floquet_steps"] = steps;
+}
 void BM_ResponseFloquet_FD(benchmark::State& s) { response_floquet(s, response::JacobianMode::fd, 65); }
 void BM_ResponseFloquet_Analytic_NoTable(benchmark::State& s) { response_floquet(s, response::JacobianMode::analytic, 0); }
 
@@ -228,6 +253,7 @@ BENCHMARK(BM_ResponseFloquet_Full)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_Full_GaussPerElement)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ResponseFloquet_FrozenH_GaussPerElement)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ResponseFloquet_Full_Modes)->Arg(4)->Arg(6)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ResponseFloquet_Full_Solver)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_FD)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_Analytic_NoTable)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 // {modes, harmonics, elements}: the issue's point (6, 5, case's 5) first, then one parameter varied.

@@ -119,22 +119,31 @@ Eigen::MatrixXd augmented_matrix(const AugmentedBlocks& b, const std::vector<Sta
 
 void augmented_apply_coupling(const AugmentedBlocks& b, const std::vector<StationAero>& aero, const Eigen::MatrixXd& X,
                               Eigen::MatrixXd& Y) {
+  // Called at every stage of the Floquet integration: per-thread workspace (no allocation once the
+  // sizes are set), and the station rows read and written column by column (column-major storage).
   const int m = static_cast<int>(b.Kq.rows()), ns = static_cast<int>(aero.size());
   const Eigen::Index c = X.cols();
+  thread_local Eigen::MatrixXd dH, ydd, dQ;
   Y.resize(X.rows(), c);
-  Eigen::MatrixXd dH(ns, c);
-  for (int s = 0; s < ns; ++s)
-    dH.row(s) = aero[static_cast<std::size_t>(s)].h1 * X.row(2 * m + 2 * s) + aero[static_cast<std::size_t>(s)].h2 * X.row(2 * m + 2 * s + 1);
+  dH.resize(ns, c);
+  for (Eigen::Index j = 0; j < c; ++j) {
+    const double* x = X.col(j).data() + 2 * m;
+    double* d = dH.col(j).data();
+    for (int s = 0; s < ns; ++s) {
+      const StationAero& a = aero[static_cast<std::size_t>(s)];
+      d[s] = a.h1 * x[2 * s] + a.h2 * x[2 * s + 1];
+    }
+  }
   Y.topRows(m) = X.middleRows(m, m);
-  Eigen::MatrixXd ydd = b.Kq * X.topRows(2 * m);
+  ydd.noalias() = b.Kq * X.topRows(2 * m);
   ydd.noalias() -= b.P * dH;
-  Eigen::MatrixXd dQ = b.Gq * X.topRows(2 * m);
+  dQ.noalias() = b.Gq * X.topRows(2 * m);
   dQ.noalias() += b.Qydd * ydd;
   Y.middleRows(m, m) = ydd;
-  for (int s = 0; s < ns; ++s) {
-    const int r1 = 2 * m + 2 * s, r2 = r1 + 1;
-    Y.row(r1).setZero();
-    Y.row(r2) = dQ.row(s);
+  for (Eigen::Index j = 0; j < c; ++j) {
+    double* y = Y.col(j).data() + 2 * m;
+    const double* q = dQ.col(j).data();
+    for (int s = 0; s < ns; ++s) y[2 * s] = 0.0, y[2 * s + 1] = q[s];
   }
 }
 
@@ -484,13 +493,13 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
       }
       top = X.topRows(2 * m);
       X.topRows(2 * m).noalias() = Es * top;
-      for (int s = 0; s < ns; ++s) {
-        const Eigen::Matrix2d& e = E[static_cast<std::size_t>(s)];
-        const Eigen::Index r1 = 2 * m + 2 * s;
-        for (Eigen::Index j = 0; j < X.cols(); ++j) {
-          const double x1 = X(r1, j), x2 = X(r1 + 1, j);
-          X(r1, j) = e(0, 0) * x1 + e(0, 1) * x2;
-          X(r1 + 1, j) = e(1, 0) * x1 + e(1, 1) * x2;
+      for (Eigen::Index j = 0; j < X.cols(); ++j) {  // column by column (contiguous)
+        double* x = X.col(j).data() + 2 * m;
+        for (int s = 0; s < ns; ++s) {
+          const Eigen::Matrix2d& e = E[static_cast<std::size_t>(s)];
+          const double x1 = x[2 * s], x2 = x[2 * s + 1];
+          x[2 * s] = e(0, 0) * x1 + e(0, 1) * x2;
+          x[2 * s + 1] = e(1, 0) * x1 + e(1, 1) * x2;
         }
       }
     };
