@@ -150,6 +150,10 @@ response::ResponseOptions response_options(const SimOptions& o, const Case& c) {
   ro.jacobian = o.jacobian == "fd" ? response::JacobianMode::fd : response::JacobianMode::analytic;
   ro.tabulate = o.tabulate;
   ro.verbose = o.verbose;
+  // The same solver for the trim's responses and the reported one: the trim converges the model the
+  // response reports (docs/trim.md).
+  ro.solver = o.solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance
+                                             : response::PeriodicSolver::quasilinearization;
   return ro;
 }
 
@@ -320,7 +324,8 @@ nlohmann::ordered_json harmonics_json(const hubloads::Harmonics& h) {
 
 nlohmann::ordered_json options_json(const SimOptions& o) {
   return {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"loads", o.loads}, {"jacobian", o.jacobian},
-          {"linearize", o.linearize}, {"reverse_flow", o.reverse_flow}, {"axial_displacement", o.axial}};
+          {"linearize", o.linearize}, {"reverse_flow", o.reverse_flow}, {"axial_displacement", o.axial},
+          {"solver", o.solver}};
 }
 
 // A trim that did not converge: exit 3 with diagnostics only (the last iterate labelled as such).
@@ -411,8 +416,6 @@ int run_response(const SimOptions& o) {
   if (!trimmed.method.empty() && !trimmed.t.converged) return report_trim_failure(o, trimmed, o.mu);
   const Case& rc = b.rotor->rotor_case();
   response::ResponseOptions ro = response_options(o, rc);
-  ro.solver = o.solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance
-                                             : response::PeriodicSolver::quasilinearization;
   // A response trimmed on the reported model is converged to the trim's inner tolerance, from the
   // trim's last response, so that its loads satisfy the trim equations (checked below).
   const bool warm = trimmed.t.trims_reported && trimmed.t.y.rows() == rc.discretization.modes &&

@@ -45,6 +45,7 @@ struct RunOptions {
   std::string case_file, out;
   bool no_plots = false;
   int jobs = 0;  // 0: default_jobs()
+  std::string solver = "quasilinearization";  // --solver
   studies::StudyPlan plan;
 };
 
@@ -216,12 +217,20 @@ void register_run(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"quasisteady", "unsteady"}));
   s->add_option("--hhc-mu", o->plan.hhc_mu, "advance ratio of the HHC study (report: 0.3; OH-6A, chapter XI: 0.253)")
       ->check(CLI::Range(0.0, 0.99));
+  s->add_option("--solver", o->solver,
+                "periodic solver of every trim, response and HHC plant: quasilinearization (the report's, section 3.4) | "
+                "harmonic-balance (Newton on the harmonics; docs/response.md)")
+      ->check(CLI::IsMember({"quasilinearization", "harmonic-balance"}));
   s->add_flag("--no-plots", o->no_plots, "do not run scripts/plot_run.py");
   s->add_option("--jobs", o->jobs,
                 "threads for the independent studies (default: the machine's cores; 1: one after the other); "
                 "the output is the same for every N")
       ->check(CLI::Range(1, 256));
-  s->callback([o, &action]() { action = [o]() { return run_studies(*o); }; });
+  s->callback([o, &action]() {
+    o->plan.solver = o->solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance
+                                                     : response::PeriodicSolver::quasilinearization;
+    action = [o]() { return run_studies(*o); };
+  });
 }
 
 }  // namespace hhc::cli

@@ -355,6 +355,7 @@ json summary_json(const std::string& case_file, const RunResult& r) {
   summary["quick"] = r.plan.quick;
   summary["mu"] = mus;
   summary["aero"] = aeros;
+  summary["solver"] = response::to_string(r.plan.solver);
   summary["studies"]["modes"] = {{"converged", true}, {"files", {"modes.json", "modes.csv"}}};
   json tj = json::array();
   for (const auto& t : r.trims) tj.push_back(trim_row_json(t));
@@ -390,7 +391,8 @@ json summary_json(const std::string& case_file, const RunResult& r) {
 std::string summary_table(const std::string& case_file, const std::string& out, const analysis::RotorAnalysis& rotor,
                           const RunResult& r) {
   const Case& c = rotor.rotor_case();
-  std::string s = fmt::format("hhcsim run {} -> {}{}\n", case_file, out, r.plan.quick ? " (quick: mu 0.3, quasisteady)" : "");
+  std::string s = fmt::format("hhcsim run {} -> {}{}{}\n", case_file, out, r.plan.quick ? " (quick: mu 0.3, quasisteady)" : "",
+                              r.plan.solver == response::PeriodicSolver::harmonic_balance ? " (harmonic balance)" : "");
   s += "\nmodes at collective " + fmt::format("{:.3f}", c.collective / kDeg) + " deg (/rev):";
   for (const auto& m : r.modes->modes())
     s += fmt::format("  {}:{:.4f} {}", m.index, m.frequency_per_rev, structure::to_string(m.dominant));

@@ -54,14 +54,16 @@ bool RunResult::converged() const {
          open_loop_converged();
 }
 
-TrimRow trim_row(const analysis::RotorAnalysis& rotor, analysis::TrimMethod method, double mu, const std::string& aero) {
+TrimRow trim_row(const analysis::RotorAnalysis& rotor, analysis::TrimMethod method, double mu, const std::string& aero,
+                 response::PeriodicSolver solver) {
   trim::FullTrimOptions fo;
   fo.model = model_options(aero);
+  fo.response.solver = solver;
   const auto r = rotor.trim(method, mu, fo);
   TrimRow t;
   t.mu = mu, t.method = analysis::to_string(method), t.aero = aero, t.converged = r.converged, t.x = r.x;
   t.residual_norm = r.residual_norm, t.evaluations = r.evaluations, t.failure = r.failure;
-  t.model = r.model, t.y = r.y;
+  t.model = r.model, t.y = r.y, t.solver = solver;
   return t;
 }
 
@@ -72,10 +74,11 @@ response::Controls controls_of(const analysis::RotorAnalysis& rotor, const TrimR
 }
 
 // The options of the HHC plant on the shears (Eqn 6.93).
-hhcloop::PlantOptions shear_plant_options(const Case& c, const std::string& aero) {
+hhcloop::PlantOptions shear_plant_options(const Case& c, const TrimRow& t) {
   hhcloop::PlantOptions po;
-  po.model = model_options(aero);
+  po.model = model_options(t.aero);
   po.response.harmonics = c.discretization.harmonics;
+  po.response.solver = t.solver;
   po.objective = hhcloop::Objective::shears;
   return po;
 }
@@ -95,6 +98,7 @@ ResponseRow response_row(const analysis::RotorAnalysis& rotor, const TrimRow& t)
   }
   response::ResponseOptions ro;
   ro.harmonics = c.discretization.harmonics;
+  ro.solver = t.solver;
   // Converged to the trim's inner tolerance from the trim's own response (the full trim converged
   // this model), so that its loads satisfy the trim equations (docs/trim.md).
   ro.tolerance = trim::FullTrimOptions{}.inner_tolerance;
@@ -173,7 +177,7 @@ HhcStudy hhc_study(const analysis::RotorAnalysis& rotor, const TrimRow& t, const
     progress.done(false);
     return h;
   }
-  const auto plant = rotor.plant(controls_of(rotor, t), shear_plant_options(c, t.aero));
+  const auto plant = rotor.plant(controls_of(rotor, t), shear_plant_options(c, t));
   h.loop.controller = hhcloop::ControllerKind::cautious;
   h.loop.mode = control::Model::kGlobal;
   h.loop.iterations = 5;
@@ -219,7 +223,7 @@ OpenLoopStudy open_loop_study(const analysis::RotorAnalysis& rotor, const TrimRo
     progress.done(false);
     return r;
   }
-  const auto plant = rotor.plant(controls_of(rotor, t), shear_plant_options(c, t.aero));
+  const auto plant = rotor.plant(controls_of(rotor, t), shear_plant_options(c, t));
   // Stops at the first response that does not converge (its diagnostics; no partial values).
   const auto failed = [&](const hhcloop::PlantFailure& f) {
     r.converged = false;
@@ -302,7 +306,7 @@ RunResult run_studies(const analysis::RotorAnalysis& rotor, const StudyPlan& pla
       trim_tasks.push_back({mu, "full", aero,
                             g.add([&, mu, aero, slot, k = ++steps] {
                               progress.start(k, fmt::format("full trim mu {:.1f} ({})", mu, aero));
-                              res.trims[slot] = trim_row(rotor, analysis::TrimMethod::full, mu, aero);
+                              res.trims[slot] = trim_row(rotor, analysis::TrimMethod::full, mu, aero, plan.solver);
                               progress.done(k, res.trims[slot].converged);
                             }, {}, priority)});
     }
@@ -347,7 +351,7 @@ RunResult run_studies(const analysis::RotorAnalysis& rotor, const StudyPlan& pla
       return {&res.trims[t], trim_tasks[t].task};
     }
     TrimRow* row = &extra.emplace_back();
-    return {row, g.add([&rotor, row, hhc_mu, aero] { *row = trim_row(rotor, analysis::TrimMethod::full, hhc_mu, aero); },
+    return {row, g.add([&rotor, &plan, row, hhc_mu, aero] { *row = trim_row(rotor, analysis::TrimMethod::full, hhc_mu, aero, plan.solver); },
                        {}, kChain)};
   };
 

@@ -33,6 +33,9 @@ struct StudyPlan {
   double hhc_mu = 0.3;                                         // the HHC study (chapters VIII-X; OH-6A: 0.253)
   std::vector<std::string> aero = {"quasisteady", "unsteady"};  // aerodynamic models of the studies
   bool quick = false;                                          // only mu = hhc_mu and quasisteady
+  // The periodic solver of every trim, response and HHC plant of the studies (docs/response.md):
+  // quasilinearization (the report's, the default) or harmonic balance.
+  response::PeriodicSolver solver = response::PeriodicSolver::quasilinearization;
   // The sweeps actually run (quick applied).
   std::vector<double> mus() const { return quick ? std::vector<double>{hhc_mu} : mu; }
   std::vector<std::string> aeros() const { return quick ? std::vector<std::string>{"quasisteady"} : aero; }
@@ -69,6 +72,7 @@ struct TrimRow {
   int evaluations = 0;
   std::string failure;
   std::string model;          // what the trim converged (analysis::TrimSolution::model)
+  response::PeriodicSolver solver = response::PeriodicSolver::quasilinearization;  // of the trim and its response
   response::FourierSeries y;  // full trim: the reported model's response at the trim (warm start)
 };
 
@@ -170,7 +174,8 @@ struct RunResult {
 };
 
 // The single studies (each also used by run_studies).
-TrimRow trim_row(const analysis::RotorAnalysis& rotor, analysis::TrimMethod method, double mu, const std::string& aero);
+TrimRow trim_row(const analysis::RotorAnalysis& rotor, analysis::TrimMethod method, double mu, const std::string& aero,
+                 response::PeriodicSolver solver = response::PeriodicSolver::quasilinearization);
 ResponseRow response_row(const analysis::RotorAnalysis& rotor, const TrimRow& trim);
 HhcStudy hhc_study(const analysis::RotorAnalysis& rotor, const TrimRow& trim, const Progress& progress = {});
 // T_known: the transfer matrix of the same plant when the HHC study already computed it (skips the
