@@ -29,6 +29,7 @@ struct HhcOptions {
   std::string controller = "fixed-gain", mode = "global", objective = "shears";
   std::string aero = "unsteady", apparent_mass = "on";
   std::string linearize = "full";      // Floquet linearization of the unsteady model (docs/stability.md)
+  std::string solver = "quasilinearization";  // periodic solver of the trim and the plant (docs/response.md)
   std::string convention = "printed";  // sign convention of the HHC input harmonics (plant.hpp)
   std::string inputs = "hhc";          // control inputs: hhc | ibc:LIST | hhc+ibc:LIST
   bool retrim = false;                 // re-trim inside the loop with the commanded inputs
@@ -54,6 +55,10 @@ struct HhcOptions {
   double load_step = 1e-3;
 };
 
+response::PeriodicSolver periodic_solver(const HhcOptions& o) {
+  return o.solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance : response::PeriodicSolver::quasilinearization;
+}
+
 response::ModelOptions model_options(const HhcOptions& o) {
   response::ModelOptions mo;
   mo.aero = o.aero == "quasisteady" ? response::AeroModel::quasisteady : response::AeroModel::unsteady;
@@ -66,6 +71,7 @@ trim::FullTrimOptions full_trim_options(const HhcOptions& o) {
   trim::FullTrimOptions fo;
   fo.model = model_options(o);
   fo.harmonics = o.harmonics;
+  fo.response.solver = periodic_solver(o);
   fo.verbose = o.verbose;
   return fo;
 }
@@ -105,6 +111,7 @@ hhcloop::PlantOptions plant_options(const HhcOptions& o, const Case& c) {
   po.convention = hhcloop::parse_hhc_convention(o.convention);
   po.response.harmonics = o.harmonics > 0 ? o.harmonics : c.discretization.harmonics;
   po.response.tolerance = o.tolerance;
+  po.response.solver = periodic_solver(o);
   po.objective = hhcloop::parse_objective(o.objective);
   po.inputs = parse_inputs(o.inputs);
   return po;
@@ -320,7 +327,7 @@ int run_hhc(const HhcOptions& o) {
   j["controller"] = hhcloop::to_string(kind);
   j["mode"] = kind == hhcloop::ControllerKind::fixed_gain || kind == hhcloop::ControllerKind::lms ? "local" : o.mode;
   j["objective"] = o.objective;
-  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"linearize", o.linearize}, {"convention", o.convention}, {"noise", o.noise}, {"noise_scale", o.noise_scale}, {"lambda", o.lambda},
+  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"linearize", o.linearize}, {"solver", o.solver}, {"convention", o.convention}, {"noise", o.noise}, {"noise_scale", o.noise_scale}, {"lambda", o.lambda},
                   {"transfer", o.transfer}};
   j["units"] = {{"theta", "deg, Eqn 6.92 order [0s, 0c, cs, cc, ss, sc]"},
                 {"Z", "N_b/rev sine, cosine hub-load harmonics normalized by I_b (5.59), Eqn 6.93 / 10.2 order"},
@@ -479,7 +486,7 @@ int run_open(const HhcOptions& o) {
   j["converged"] = true;
   j["study"] = o.study;
   if (!inputs.is_full_hhc()) j["inputs"] = {{"spec", inputs.spec()}, {"names", inputs.names()}};
-  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"linearize", o.linearize}, {"convention", o.convention}};
+  j["options"] = {{"aero", o.aero}, {"apparent_mass", o.apparent_mass}, {"linearize", o.linearize}, {"solver", o.solver}, {"convention", o.convention}};
   j["trim"] = trim_j;
   j["measurement_names"] = hhcloop::measurement_names(plant.options().objective, c.rotor.blades);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(inputs.size());
@@ -587,6 +594,10 @@ void add_common(CLI::App* s, HhcOptions& o) {
                 "full (default: the augmented states of every station in the Floquet state) | frozen-H (H held, our "
                 "reading of the report's forward-flight method); unsteady model only")
       ->check(CLI::IsMember({"frozen-H", "full"}));
+  s->add_option("--solver", o.solver,
+                "periodic solver of the trim and every response: quasilinearization (the report's, section 3.4) | "
+                "harmonic-balance (Newton on the harmonics; docs/response.md)")
+      ->check(CLI::IsMember({"quasilinearization", "harmonic-balance"}));
   s->add_option("--convention", o.convention,
                 "sign of the HHC cosine harmonics: printed (Eqn 6.88) | report (the form of Tables 8.1, 8.2)")
       ->check(CLI::IsMember({"printed", "report"}));

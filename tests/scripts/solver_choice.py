@@ -11,7 +11,10 @@ Usage: solver_choice.py HHCSIM CASE GOLDEN_RUN_SUMMARY WORK
    trim gives the same bytes, tests/golden; the measured move is about 1e-5 deg) and by less than
    0.01 deg (a sanity bound: both solve the same equations, truncated differently, docs/response.md 4a).
    Before the fix the trim always used quasilinearization and the two runs had identical controls.
-2. `hhcsim run CASE --quick --solver harmonic-balance`: exit 0, summary.json `solver`, its full trim
+2. `hhcsim hhc CASE --mu 0.3 --solver harmonic-balance --iterations 1 --json`: exit 0,
+   `options.solver`, and its full trim is the harmonic-balance trim of 1. (the same trim options:
+   the same controls to 1e-12 deg), not the quasilinearization one.
+3. `hhcsim run CASE --quick --solver harmonic-balance`: exit 0, summary.json `solver`, its full trim
    against the recorded quasilinearization run (tests/golden, `run_quick/summary.json`): the same
    two bounds.
 Exit 0 when every check holds, 1 otherwise (each failure printed).
@@ -66,6 +69,16 @@ def main():
         trims[solver] = t
     if len(trims) == 2:
         compare(trims["quasilinearization"], trims["harmonic-balance"], "response mu 0.3 unsteady")
+
+    p = run([hhcsim, "hhc", case, "--mu", "0.3", "--solver", "harmonic-balance", "--iterations", "1", "--json"])
+    check(p.returncode == 0, f"hhc --solver harmonic-balance: exit {p.returncode}")
+    if p.returncode == 0 and len(trims) == 2:
+        j = json.loads(p.stdout)
+        check(j["options"]["solver"] == "harmonic-balance", f"hhc: options.solver is {j['options'].get('solver')}")
+        d = max(abs(j["trim"][k] - trims["harmonic-balance"][k]) for k in CONTROLS)
+        print(f"hhc: its trim against the harmonic-balance response's trim {d:.3e} deg")
+        check(d < 1e-12, f"hhc --solver harmonic-balance: its trim differs from the response's by {d:.3e} deg")
+        compare(trims["quasilinearization"], j["trim"], "hhc mu 0.3 unsteady")
 
     out = os.path.join(work, "run_hb")
     p = run([hhcsim, "run", case, "--quick", "--no-plots", "--jobs", "1", "--solver", "harmonic-balance", "--out", out])
