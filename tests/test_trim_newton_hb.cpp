@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "hhc/analysis/rotor_analysis.hpp"
@@ -178,4 +179,25 @@ TEST(NewtonHbTrim, SelectedByTheHarmonicBalanceSolver) {
   const auto b = rotor.trim(analysis::TrimMethod::full, 0.3, d);
   EXPECT_TRUE(b.converged) << b.failure;
   EXPECT_EQ(b.algorithm, "quasi-newton");
+}
+
+// The six cases at every mu of `hhcsim run` but hover (0.1 ... 0.4), both aerodynamic models: the
+// Newton trim converges from momentum theory and the reported model's residuals (re-evaluated
+// independently from zero) are below the trim criterion. Label `long` (tests/cli/trim.cmake).
+TEST(NewtonHbTrim, AllCasesAllMuLong) {
+  if (!std::getenv("HHC_LONG_TESTS")) GTEST_SKIP() << "ctest -L long (tests/cli/trim.cmake) runs the sweep";
+  for (const char* name : {"soft_inplane", "stiff_inplane", "torsionally_stiff", "articulated_offset5", "hingeless_offset5", "oh6a"}) {
+    const analysis::RotorAnalysis rotor(load_case(case_path(name)));
+    for (double mu : {0.1, 0.2, 0.3, 0.4})
+      for (auto aero : {response::AeroModel::quasisteady, response::AeroModel::unsteady}) {
+        const auto t = rotor.full_trim(mu, hb_options(aero, trim::TrimAlgorithm::newton_hb));
+        ASSERT_TRUE(t.converged) << name << " mu " << mu << ": " << t.failure;
+        const double f = residuals(rotor, mu, aero, vec(t.x)).cwiseAbs().maxCoeff();
+        std::cout << "[measured] " << name << " " << response::to_string(aero) << " mu " << mu << ": "
+                  << t.newton_iterations << " Newton iterations, " << t.response_evaluations << " responses, "
+                  << t.time_reported_s << " s, max |FT|/C_W " << f << (t.continuation.empty() ? "" : " (continuation)")
+                  << "\n";
+        EXPECT_LT(f, 1e-6) << name << " mu " << mu;
+      }
+  }
 }

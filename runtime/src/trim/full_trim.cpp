@@ -237,7 +237,6 @@ void finish(FullTrimResult& res, const Evaluator& ev, const Eigen::VectorXd& x, 
   res.converged = f.allFinite() && res.residual_norm < tolerance;
 }
 
-
 // ---- Newton with the exact sensitivity of the harmonic-balance solution (TrimAlgorithm::newton_hb) ----
 
 // Coordinates of the modal basis `from` in the basis `to` (same elements): the least-squares map
