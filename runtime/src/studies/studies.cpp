@@ -182,7 +182,12 @@ HhcStudy hhc_study(const analysis::RotorAnalysis& rotor, const TrimRow& t, const
   h.loop.mode = control::Model::kGlobal;
   h.loop.iterations = 5;
   h.loop.noise_in_report_units = true;  // the report's variances in our units (docs/validation-hhc.md 3)
+  // The identification's responses are not reported (only T): no Floquet analysis; the closed loop's
+  // evaluations keep it (hhc.json).
+  const bool floquet = plant->options().response.floquet;
+  plant->set_floquet(false);
   const auto inc = hhcloop::transfer_matrix_increments(*plant, Eigen::VectorXd::Zero(6), h.step_deg);
+  plant->set_floquet(floquet);
   if (inc.converged) {
     h.transfer.T = inc.T;
     h.transfer.Z_base = inc.Z_base;
@@ -223,7 +228,11 @@ OpenLoopStudy open_loop_study(const analysis::RotorAnalysis& rotor, const TrimRo
     progress.done(false);
     return r;
   }
-  const auto plant = rotor.plant(controls_of(rotor, t), shear_plant_options(c, t));
+  // Its outputs (phases, linearity, the fixed-gain loop; hhc_open_loop.json) carry no Floquet
+  // exponents: its responses skip the stability analysis (hhc_study's closed loop keeps it, hhc.json).
+  hhcloop::PlantOptions po = shear_plant_options(c, t);
+  po.response.floquet = false;
+  const auto plant = rotor.plant(controls_of(rotor, t), po);
   // Stops at the first response that does not converge (its diagnostics; no partial values).
   const auto failed = [&](const hhcloop::PlantFailure& f) {
     r.converged = false;

@@ -160,6 +160,11 @@ class NonlinearPlant {
   // collective; the next response starts cold because the modal basis changes).
   void set_trim(const response::Controls& trimmed);
 
+  // Whether the following evaluations run the Floquet analysis (PlantOptions::response.floquet): off
+  // for evaluations whose exponents nobody reads (a transfer-matrix identification). It does not
+  // change the responses (the analysis follows the converged response) nor the warm-start chain.
+  void set_floquet(bool on) { opt_.response.floquet = on; }
+
   const response::Controls& trim() const { return trim_; }
   const std::vector<PlantEvaluation>& history() const { return history_; }
   void clear_history() { history_.clear(); }
