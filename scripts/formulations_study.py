@@ -21,11 +21,15 @@ SHEARS = ["vertical_shear", "lateral_shear", "longitudinal_shear"]
 MOMENTS = ["pitching_moment", "rolling_moment", "yawing_moment"]
 
 
-def run_case(bin_dir, case, mu, aero, formulations, transfer):
+def run_case(bin_dir, case, mu, aero, formulations, transfer, closed_loop=0, closed_loop_formulations=None):
     cmd = [os.path.join(bin_dir, "hhc-verify"), "formulations", case, "--json", "--mu"] + [str(m) for m in mu]
     cmd += ["--aero"] + aero + ["--formulations"] + formulations
     if transfer:
         cmd.append("--transfer")
+    if closed_loop:
+        cmd += ["--closed-loop", str(closed_loop)]
+        if closed_loop_formulations:
+            cmd += ["--closed-loop-formulations"] + closed_loop_formulations
     print("formulations_study: " + " ".join(cmd), file=sys.stderr)
     p = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
     if p.returncode not in (0, 3):
@@ -253,6 +257,10 @@ def main():
     ap.add_argument("--aero", nargs="+", default=["quasisteady", "unsteady"])
     ap.add_argument("--formulations", nargs="+", default=["implicit", "ordered", "ordered-report"])
     ap.add_argument("--transfer", action="store_true", help="also T (exact) and the linear-optimal HHC input")
+    ap.add_argument("--closed-loop", type=int, default=0,
+                    help="also the HHC closed loop per formulation, N iterations (deterministic global controller)")
+    ap.add_argument("--closed-loop-formulations", nargs="+",
+                    help="the formulations that run the closed loop (default: all)")
     ap.add_argument("--no-plots", action="store_true")
     ap.add_argument("--from-json", action="store_true",
                     help="re-render the tables and figures from the JSON already in --out (no runs)")
@@ -270,7 +278,8 @@ def main():
                 with open(os.path.join(a.out, f"{stem}.json")) as f:
                     r = json.load(f)
             else:
-                r = run_case(a.bin, case, a.mu, a.aero, a.formulations, a.transfer)
+                r = run_case(a.bin, case, a.mu, a.aero, a.formulations, a.transfer, a.closed_loop,
+                             a.closed_loop_formulations)
         except (RuntimeError, json.JSONDecodeError, OSError) as e:
             print(f"formulations_study: {e}", file=sys.stderr)
             ok = False

@@ -15,6 +15,9 @@ Writes (each through a temporary name, renamed when complete):
   DIR/phase.png      peak-to-peak shears (% of baseline) vs HHC phase, per channel (section 8.2)
   DIR/linearity.png  N_b/rev shear harmonics vs theta_cc from -1/3 to 3 deg (section 8.3)
   DIR/loops.png      closed loops: shears (% of baseline) and HHC angles vs iteration (chapter IX)
+  DIR/formulations.png  only when DIR/formulations.json exists (hhcsim run --formulations): per
+                     aerodynamic model and advance ratio, the N_b/rev peak-to-peak hub shears of each
+                     formulation and its HHC closed loop |Z|/|Z0| vs iteration (docs/ordering.md 6)
 Points that did not converge (converged = false) are left out. Exit 4 when matplotlib is missing.
 """
 import csv
@@ -250,6 +253,45 @@ def plot_loops(folder):
     save(fig, folder, "loops.png")
 
 
+def plot_formulations(folder):
+    path = os.path.join(folder, "formulations.json")
+    if not os.path.exists(path):
+        return
+    import json
+    with open(path) as f:
+        r = json.load(f)
+    conds = [(a, m) for a in r["aero"] for m in r["mu"]]
+    forms = r["formulations"]
+    fig, axes = plt.subplots(len(conds), 2, figsize=(11, 3.4 * len(conds)), squeeze=False)
+    shears = HUB[:3]
+    for i, (aero, mu) in enumerate(conds):
+        pts = {p["formulation"]: p for p in r["points"] if p["aero"] == aero and p["mu"] == mu}
+        ax = axes[i][0]
+        w = 0.8 / max(1, len(forms))
+        for k, f in enumerate(forms):
+            p = pts.get(f)
+            if not p or not p["converged"]:
+                continue
+            ax.bar([j + k * w for j in range(3)], [p["hub_loads"][s]["peak_to_peak"] for s in shears], w, label=f)
+        ax.set_xticks([j + 0.4 - w / 2 for j in range(3)])
+        ax.set_xticklabels([s.replace("_", " ") for s in shears])
+        ax.set_ylabel("N_b/rev peak-to-peak / I_b")
+        ax.set_title(f"{aero}, mu {mu:g}: hub shears per formulation", fontsize=9)
+        ax.legend(fontsize=7)
+        ax = axes[i][1]
+        for f in forms:
+            p = pts.get(f)
+            if p and p["converged"] and "closed_loop" in p:
+                z = p["closed_loop"]["Z_ratio"]
+                ax.semilogy(range(len(z)), [max(v, 1e-6) for v in z], "o-", label=f)
+        ax.set_xlabel("HHC iteration")
+        ax.set_ylabel("|Z| / |Z0|")
+        ax.set_title(f"{aero}, mu {mu:g}: deterministic global closed loop", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    save(fig, folder, "formulations.png")
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -262,6 +304,7 @@ def main():
     plot_phase(folder)
     plot_linearity(folder)
     plot_loops(folder)
+    plot_formulations(folder)
 
 
 if __name__ == "__main__":

@@ -12,6 +12,10 @@ struct FormulationsOptions {
   std::vector<std::string> aero = {"quasisteady", "unsteady"};
   std::vector<std::string> formulations = {"implicit", "ordered", "ordered-report"};
   bool transfer = false;  // exact HHC transfer matrix and the linear-optimal input per formulation
+  // > 0: the product's HHC closed loop per formulation, this many iterations (deterministic global
+  // controller after T by 1/3-degree increments; hhc/studies/formulations.hpp).
+  int closed_loop = 0;
+  std::vector<std::string> closed_loop_formulations;  // empty: every formulation
   bool continuation = false;  // start each trim from the same formulation's trim at the previous mu
   bool json = false;
   std::string expect;     // compare with a recorded file (exit 1 when a value moved by more than its tolerance)

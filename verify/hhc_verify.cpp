@@ -2,7 +2,8 @@
 //
 //   hhc-verify list [--json]
 //   hhc-verify eval KERNEL --input FILE.json
-//   hhc-verify formulations CASE [--mu LIST] [--aero LIST] [--formulations LIST] [--transfer] [--json]
+//   hhc-verify formulations CASE [--mu LIST] [--aero LIST] [--formulations LIST] [--transfer]
+//       [--closed-loop N [--closed-loop-formulations LIST]] [--json]
 //              [--expect FILE] [--record FILE]
 //   hhc-verify jacobians|consistency|ordering [--json] [--samples N] [--seed S] [--tolerance T] [--kernel K]
 //   hhc-verify velocities [--json];  report-equations [--json] [--kernel K] [--terms] [--accept-open]
@@ -184,8 +185,15 @@ int run(int argc, char** argv) {
   frm->add_flag("--continuation", fopt.continuation,
                 "start each trim from the same formulation's converged trim at the previous --mu (default: momentum theory)");
   frm->add_flag("--transfer", fopt.transfer, "also the exact HHC transfer matrix and the linear-optimal HHC input");
+  frm->add_option("--closed-loop", fopt.closed_loop,
+                  "also the HHC closed loop per formulation with N iterations (T by 1/3-deg increments, then the "
+                  "deterministic global controller, as hhcsim hhc --controller deterministic runs it)")
+      ->check(CLI::Range(1, 50));
+  frm->add_option("--closed-loop-formulations", fopt.closed_loop_formulations,
+                  "the formulations that run the closed loop (default: all; implicit is added when missing)")
+      ->expected(1, 40);
   frm->add_flag("--json", fopt.json, "JSON to stdout (keys: points[] {aero, mu, formulation, converged, trim, floquet, "
-                                     "hub_loads, transfer, relative_to_implicit}, passed)");
+                                     "hub_loads, transfer, closed_loop, relative_to_implicit}, passed)");
   frm->add_option("--expect", fopt.expect, "recorded values to compare with (exit 1 when one moved by more than the "
                                            "file's tolerance)");
   frm->add_option("--record", fopt.record, "write the values --expect compares to this file");
@@ -215,6 +223,8 @@ int run(int argc, char** argv) {
     if (*frm) {
       if (std::find(fopt.formulations.begin(), fopt.formulations.end(), "implicit") == fopt.formulations.end())
         fopt.formulations.insert(fopt.formulations.begin(), "implicit");
+      auto& cf = fopt.closed_loop_formulations;
+      if (!cf.empty() && std::find(cf.begin(), cf.end(), "implicit") == cf.end()) cf.insert(cf.begin(), "implicit");
       return hhc::verify::run_formulations(fopt);
     }
   } catch (const hhc::io::WriteError& e) {

@@ -27,6 +27,7 @@
 #include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
+#include "hhc/studies/formulations.hpp"
 #include "hhc/studies/io.hpp"
 #include "hhc/studies/studies.hpp"
 #include "hhc_common/fault.hpp"
@@ -46,7 +47,29 @@ struct RunOptions {
   bool no_plots = false;
   int jobs = 0;  // 0: default_jobs()
   studies::StudyPlan plan;
+  // --formulations: the formulations compared end to end (hhc/studies/formulations.hpp) at
+  // --formulations-mu (default --hhc-mu) for the run's aerodynamic models; empty: not run.
+  std::vector<std::string> formulations;
+  std::vector<double> formulations_mu;
 };
+
+// The closed-loop iterations of the formulations comparison (as the HHC study's loop).
+constexpr int kFormulationsLoop = 5;
+
+// The comparison's plan from the run's options: the run's aerodynamic models (--quick: quasisteady),
+// --formulations-mu or the HHC advance ratio, exact T and the 5-iteration deterministic global loop
+// for every formulation.
+studies::FormulationsPlan formulations_plan(const RunOptions& o) {
+  studies::FormulationsPlan fp;
+  fp.formulations = o.formulations;
+  if (std::find(fp.formulations.begin(), fp.formulations.end(), "implicit") == fp.formulations.end())
+    fp.formulations.insert(fp.formulations.begin(), "implicit");
+  fp.aero = o.plan.aeros();
+  fp.mu = o.formulations_mu.empty() ? std::vector<double>{o.plan.hhc_mu} : o.formulations_mu;
+  fp.transfer = true;
+  fp.closed_loop = kFormulationsLoop;
+  return fp;
+}
 
 // --jobs by default: the machine's cores (std::thread::hardware_concurrency; 1 if it cannot tell).
 int default_jobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
@@ -117,7 +140,7 @@ int run_python(const std::string& script, const std::string& dir) {
   return hhc::process::run({"/usr/bin/python3", script, dir}, po);
 }
 
-json make_figures(const RunOptions& o, Progress& progress, int step) {
+json make_figures(const RunOptions& o, Progress& progress, int step, const std::vector<std::string>& files) {
   progress.start(step, "figures (scripts/plot_run.py)");
   json f;
   if (o.no_plots) {
@@ -131,9 +154,7 @@ json make_figures(const RunOptions& o, Progress& progress, int step) {
     } else {
       const int rc = run_python(script, o.out);
       if (rc == 0) {
-        f = {{"status", "written"},
-             {"files", {"trim.png", "stability.png", "stability_map.png", "hubloads.png", "hub_history.png", "phase.png", "linearity.png",
-                        "loops.png"}}};
+        f = {{"status", "written"}, {"files", files}};
       } else if (rc == 4) {
         f = {{"status", "skipped"}, {"reason", "matplotlib is not installed for /usr/bin/python3"}};
       } else {
@@ -152,12 +173,22 @@ int run_studies(const RunOptions& o) {
   const auto t_start = Clock::now();
   // Bad input first (exit 2, nothing written): the case and its frequency targets.
   const analysis::RotorAnalysis rotor(load_case(o.case_file));
+  const bool compare = !o.formulations.empty();
+  const studies::FormulationsPlan fplan = compare ? formulations_plan(o) : studies::FormulationsPlan{};
+  if (compare) {
+    try {
+      studies::check_plan(fplan);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("(command line)", "--formulations", e.what());
+    }
+  }
   // A new or empty folder, or one a previous `hhcsim run` wrote (its files removed first; manifest.json).
   OutputFolder folder(o.out, "hhcsim run", "--out");
   const auto file = [&](const std::string& name) { return folder.file(name); };
 
   const int jobs = o.jobs > 0 ? o.jobs : default_jobs();
-  Progress progress(o.plan.steps() + 1, jobs > 1);  // + the figures
+  const int extra = compare ? 2 : 1;  // + the formulations comparison, + the figures
+  Progress progress(o.plan.steps() + extra, jobs > 1);
   const studies::RunResult r = studies::run_studies(rotor, o.plan, progress.callbacks(), jobs);
 
   namespace io = studies::io;
@@ -179,17 +210,48 @@ int run_studies(const RunOptions& o) {
   write_file_atomically(file("linearity.csv"), io::linearity_csv(r.open_loop));
   write_file_atomically(file("loops.csv"), io::loops_csv(r.open_loop));
 
+  // The formulations compared (--formulations): after the studies, one point after the other (each
+  // trim and loop warm-starts its own responses).
+  json comparison;
+  if (compare) {
+    const int step = o.plan.steps() + 1;
+    progress.start(step, "formulations compared (" + std::to_string(fplan.formulations.size()) + " formulations)");
+    studies::FormulationsProgress fprog;
+    fprog.done = [](const std::string& aero, double mu, const std::string& f, bool converged, const std::string& stage,
+                    double seconds) {
+      std::cerr << fmt::format("hhcsim run:   formulation {} {} mu {:g}: {} ({:.1f} s)\n", f, aero, mu,
+                               converged ? "converged" : "NOT CONVERGED (" + stage + ")", seconds);
+    };
+    comparison = studies::compare_formulations(rotor, o.case_file, fplan, fprog);
+    write_file_atomically(file("formulations.json"), comparison.dump(2) + "\n");
+    write_file_atomically(file("formulations.txt"), studies::formulations_table(comparison));
+    progress.done(step, comparison["converged"].get<bool>());
+  }
+
   json summary = io::summary_json(o.case_file, r);
-  folder.record({"trim.png", "stability.png", "stability_map.png", "hubloads.png", "hub_history.png", "phase.png", "linearity.png",
-                 "loops.png"});
-  summary["figures"] = make_figures(o, progress, o.plan.steps() + 1);
-  const bool all_converged = r.converged();
+  std::vector<std::string> figures = {"trim.png", "stability.png", "stability_map.png", "hubloads.png", "hub_history.png",
+                                      "phase.png", "linearity.png", "loops.png"};
+  if (compare) figures.push_back("formulations.png");
+  folder.record(figures);
+  if (compare)
+    summary["studies"]["formulations"] = {{"converged", comparison["converged"]},
+                                          {"formulations", fplan.formulations},
+                                          {"aero", fplan.aero},
+                                          {"mu", fplan.mu},
+                                          {"closed_loop_iterations", fplan.closed_loop},
+                                          {"files", {"formulations.json", "formulations.txt"}}};
+  summary["figures"] = make_figures(o, progress, o.plan.steps() + extra, figures);
+  const bool all_converged = r.converged() && (!compare || comparison["converged"].get<bool>());
   summary["converged"] = all_converged;
   summary["wall_s"] = seconds_since(t_start);
   write_file_atomically(file("summary.json"), summary.dump(2) + "\n");
   folder.finish();
 
   std::cout << io::summary_table(o.case_file, o.out, rotor, r);
+  if (compare)
+    std::cout << "\nformulations compared (formulations.txt; HHC: exact T, then the deterministic global loop, "
+              << kFormulationsLoop << " iterations):\n"
+              << studies::formulations_table(comparison);
   std::cout << fmt::format("\nfigures: {}\nconverged: {}   ({:.1f} s; summary.json)\n",
                            summary["figures"]["status"].get<std::string>(), all_converged ? "true" : "false",
                            seconds_since(t_start));
@@ -217,6 +279,15 @@ void register_run(CLI::App& app, Action& action) {
   s->add_option("--hhc-mu", o->plan.hhc_mu, "advance ratio of the HHC study (report: 0.3; OH-6A, chapter XI: 0.253)")
       ->check(CLI::Range(0.0, 0.99));
   s->add_flag("--no-plots", o->no_plots, "do not run scripts/plot_run.py");
+  s->add_option("--formulations", o->formulations,
+                "also compare these formulations (--loads variants, e.g. implicit ordered ordered-report; implicit is "
+                "the reference and is added when missing) end to end: trim, Floquet, hub loads, exact T and a "
+                "5-iteration deterministic global HHC loop each, at --formulations-mu for the run's --aero: "
+                "formulations.json, formulations.txt, formulations.png (docs/ordering.md 6)")
+      ->expected(1, 40);
+  s->add_option("--formulations-mu", o->formulations_mu, "advance ratios of --formulations (default: --hhc-mu)")
+      ->expected(1, 20)
+      ->check(CLI::Range(0.0, 0.99));
   s->add_option("--jobs", o->jobs,
                 "threads for the independent studies (default: the machine's cores; 1: one after the other); "
                 "the output is the same for every N")
