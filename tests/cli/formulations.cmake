@@ -5,9 +5,9 @@
 #   verify_formulations_long (label "long"): the side-by-side study of docs/ordering.md for the
 #     soft-in-plane and hingeless_offset5 rotors, both aerodynamic models, mu 0.1-0.4, into the build
 #     tree (scripts/formulations_study.py; a point that does not converge is listed, not an error).
-if(TARGET hhc-verify AND EXISTS /usr/bin/python3)
+if(TARGET hhc-verify AND TARGET hhcsim AND EXISTS /usr/bin/python3)
   add_test(NAME verify_formulations_quick COMMAND /usr/bin/python3
-    ${PROJECT_SOURCE_DIR}/tests/scripts/formulations_quick.py $<TARGET_FILE:hhc-verify> ${PROJECT_SOURCE_DIR})
+    ${PROJECT_SOURCE_DIR}/tests/scripts/formulations_quick.py $<TARGET_FILE:hhc-verify> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:hhcsim>)
   set_tests_properties(verify_formulations_quick PROPERTIES LABELS "verify" TIMEOUT 1200)
   # The restore kernels (docs/ordering.md 6.5) end to end: ordered+cg = ordered (x_I = 0), ordered+all near implicit.
   add_test(NAME verify_formulations_restore COMMAND /usr/bin/python3

@@ -39,7 +39,13 @@ struct ClosedLoop {
   std::array<double, 6> pp_percent{};  // final peak-to-peak of the six hub loads, percent of baseline
   double power_change = 0.0, thrust_change = 0.0;  // percent
   double last_step_relative = 0.0;     // ||theta(N) - theta(N-1)|| / ||theta(N)||
+  double Z0_norm = 0.0;                // ||Z(0)|| of the loop's baseline
   int responses = 0;
+  // This formulation's final command applied to the implicit formulation's plant (same aero, mu;
+  // the implicit trim): ||Z_implicit(theta(N))|| / ||Z_implicit(0)||. What the input designed with
+  // this formulation does on the rotor the implicit equations describe. NaN: not computed.
+  double on_implicit_ratio = std::numeric_limits<double>::quiet_NaN();
+  bool on_implicit_failed = false;
 };
 
 // A loop has settled when its last command moved by less than this fraction of the command.
@@ -62,6 +68,8 @@ struct Point {
   double residual_opt = 0.0;  // ||Z0 + T theta_opt|| / ||Z0||
   ClosedLoop closed;
   double seconds = 0.0;
+  response::Controls ctl;              // trimmed controls and the plant's options (converged points)
+  hhcloop::PlantOptions po;
   bool started_from_previous = false;  // continuation: trim started from this formulation's trim at the previous mu
   std::vector<double> continuation;    // trim::FullTrimResult::continuation (the trim's own, from momentum theory)
 };
@@ -92,6 +100,7 @@ bool closed_loop(const analysis::RotorAnalysis& rotor, const response::Controls&
   cl.iterations = iterations;
   cl.T_initial = res.T_initial;
   const double z0 = res.records.front().Z.norm();
+  cl.Z0_norm = z0;
   for (const auto& r : res.records) {
     cl.theta.push_back(r.theta);
     cl.ratio.push_back(z0 > 0.0 ? r.Z.norm() / z0 : 0.0);
@@ -145,6 +154,7 @@ Point run_point(const analysis::RotorAnalysis& rotor, const std::string& aero, c
   po.model = fo.model;
   po.response.harmonics = c.discretization.harmonics;
   po.objective = hhcloop::Objective::shears;
+  p.ctl = ctl, p.po = po;
   const auto plant = rotor.plant(ctl, po);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
   const auto& e = plant->evaluate(zero);
@@ -218,6 +228,8 @@ json closed_loop_json(const ClosedLoop& cl) {
           {"final_percent_of_baseline", pc},
           {"power_change_percent", cl.power_change},
           {"thrust_change_percent", cl.thrust_change},
+          {"on_implicit_ratio", num(cl.on_implicit_ratio)},
+          {"on_implicit_response_converged", !cl.on_implicit_failed},
           {"responses", cl.responses}};
 }
 
@@ -365,9 +377,20 @@ json compare_formulations(const analysis::RotorAnalysis& rotor, const std::strin
         else previous.erase(f);
         progress.done(aero, mu, f, pts.back().converged, pts.back().stage, pts.back().seconds);
       }
-      const Point* ref = nullptr;
-      for (const auto& p : pts)
+      Point* ref = nullptr;
+      for (auto& p : pts)
         if (p.formulation == "implicit") ref = &p;
+      // Each formulation's final HHC command on the implicit plant (one response each).
+      if (ref && ref->converged && ref->closed.run) {
+        const auto plant = rotor.plant(ref->ctl, ref->po);
+        for (auto& p : pts) {
+          if (!p.converged || !p.closed.run || &p == ref) continue;
+          const auto& e = plant->evaluate(p.closed.theta.back());
+          if (e.converged) p.closed.on_implicit_ratio = e.Z.norm() / ref->closed.Z0_norm;
+          else p.closed.on_implicit_failed = true;
+        }
+        ref->closed.on_implicit_ratio = ref->closed.ratio.back();
+      }
       for (const auto& p : pts) {
         out["points"].push_back(point_json(p, ref));
         all_converged = all_converged && p.converged;
@@ -390,7 +413,11 @@ std::map<std::string, double> formulation_summary_values(const json& pj) {
   if (d["CT_relative"].is_number()) m[key + "/CT_relative"] = d["CT_relative"].get<double>();
   m[key + "/floquet_real_max_abs_difference"] = d["floquet_real_max_abs_difference"].get<double>();
   if (d.contains("T_relative") && d["T_relative"].is_number()) m[key + "/T_relative"] = d["T_relative"].get<double>();
-  if (pj.contains("closed_loop")) m[key + "/closed_loop/final_ratio"] = pj["closed_loop"]["final_ratio"].get<double>();
+  if (pj.contains("closed_loop")) {
+    m[key + "/closed_loop/final_ratio"] = pj["closed_loop"]["final_ratio"].get<double>();
+    if (pj["closed_loop"]["on_implicit_ratio"].is_number())
+      m[key + "/closed_loop/on_implicit_ratio"] = pj["closed_loop"]["on_implicit_ratio"].get<double>();
+  }
   if (d.contains("closed_loop")) {
     const auto& c = d["closed_loop"];
     m[key + "/closed_loop/final_ratio_difference"] = c["final_ratio_difference"].get<double>();
@@ -405,7 +432,7 @@ std::string formulations_table(const json& out) {
   std::string s = fmt::format("{:<12} {:>4} {:<22} {:>8} {:>8} {:>8} {:>9} {:>10} {:>10} {:>10} {:>9} {:>9}", "aero",
                               "mu", "formulation", "theta0", "theta1s", "theta1c", "maxRe", "pp_vert", "pp_lat",
                               "pp_long", "d_vert%", "d_lat%");
-  if (closed) s += fmt::format(" {:>9} {:>5} {:>9}", "|Z|/|Z0|", "iter", "d_ratio");
+  if (closed) s += fmt::format(" {:>9} {:>5} {:>9} {:>9}", "|Z|/|Z0|", "iter", "d_ratio", "on_impl");
   s += "\n";
   for (const auto& pj : out["points"]) {
     if (!pj["converged"].get<bool>()) {
@@ -420,7 +447,7 @@ std::string formulations_table(const json& out) {
       const auto& r = d["hub_pp_relative"];
       dv = r["vertical_shear"].is_number() ? fmt::format("{:+.1f}", 100 * r["vertical_shear"].get<double>()) : "-";
       dl = r["lateral_shear"].is_number() ? fmt::format("{:+.1f}", 100 * r["lateral_shear"].get<double>()) : "-";
-      if (d.contains("closed_loop")) dr = fmt::format("{:+.4f}", d["closed_loop"]["final_ratio_difference"].get<double>());
+      if (d.contains("closed_loop")) dr = fmt::format("{:+.2e}", d["closed_loop"]["final_ratio_difference"].get<double>());
     }
     s += fmt::format("{:<12} {:>4g} {:<22} {:8.4f} {:8.4f} {:8.4f} {:9.5f} {:10.3e} {:10.3e} {:10.3e} {:>9} {:>9}",
                      pj["aero"].get<std::string>(), pj["mu"].get<double>(), pj["formulation"].get<std::string>(),
@@ -431,9 +458,10 @@ std::string formulations_table(const json& out) {
     if (closed) {
       if (pj.contains("closed_loop")) {
         const auto& c = pj["closed_loop"];
-        s += fmt::format(" {:9.4f} {:>5} {:>9}", c["final_ratio"].get<double>(), c["iterations"].get<int>(), dr);
+        const std::string oi = c["on_implicit_ratio"].is_number() ? fmt::format("{:9.2e}", c["on_implicit_ratio"].get<double>()) : "-";
+        s += fmt::format(" {:9.2e} {:>5} {:>9} {:>9}", c["final_ratio"].get<double>(), c["iterations"].get<int>(), dr, oi);
       } else {
-        s += fmt::format(" {:>9} {:>5} {:>9}", "-", "-", "-");
+        s += fmt::format(" {:>9} {:>5} {:>9} {:>9}", "-", "-", "-", "-");
       }
     }
     s += "\n";
