@@ -342,6 +342,10 @@ def define_jobs(J, quick):
     J.add("verify_ordering", "hhc-verify", ["ordering", "--json"])
     if quick:
         return
+    # Section 8 (implicit vs ordered): the committed study is read from docs/formulations/study.json;
+    # one of its points is run again here, to show that the study still describes this tree.
+    J.add("ord_fresh", "hhc-verify", ["formulations", case("soft_inplane"), "--mu", "0.3", "--aero", "quasisteady",
+                                      "--transfer", "--closed-loop", "5", "--json"])
     J.add("verify_consistency", "hhc-verify", ["consistency", "--json"])
     for exe, flt in GTESTS:
         if os.path.exists(os.path.join(J.bindir, exe)):
@@ -1497,6 +1501,164 @@ def v_ext(J, V, R, figs, figdir, quick):
         V["ext.power"] = QUICK_MARK if quick else "n/a (response failed)"
 
 
+# --------------------------------------------------------------------------------------------
+# Section 8: implicit vs ordered, end to end (docs/ordering.md section 6)
+# --------------------------------------------------------------------------------------------
+ORD_STUDY = os.path.join(ROOT, "docs", "formulations", "study.json")
+ORD_MAIN = ("implicit", "ordered", "ordered-report")
+
+
+def ord_module():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("formulations_study", os.path.join(ROOT, "scripts", "formulations_study.py"))
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    return m
+
+
+def rng(v, fmt="{:.0f}"):
+    v = [x for x in v if x is not None]
+    if not v:
+        return "n/a"
+    lo, hi = min(v), max(v)
+    return fmt.format(lo) if fmt.format(lo) == fmt.format(hi) else fmt.format(lo) + " to " + fmt.format(hi)
+
+
+def v_ord(J, V, R, figs, figdir):
+    with open(ORD_STUDY) as fh:
+        study = json.load(fh)
+    fs = ord_module()
+    results = study["results"]
+    meta = study["meta"]
+    V["ord.meta"] = f"`{meta['command']}` on commit {meta['commit']}, {meta['date']}"
+    # Side by side: per case, aero, mu, the three formulations.
+    rows = []
+    key = lambda p: (p["aero"], p["mu"], p["formulation"])
+    for r in results:
+        name = os.path.splitext(os.path.basename(r["case"]))[0]
+        pts = {key(p): p for p in r["points"]}
+        for aero in r["aero"]:
+            for mu in r["mu"]:
+                for fm in ORD_MAIN:
+                    p = pts.get((aero, mu, fm))
+                    if not p:
+                        continue
+                    if not p["converged"]:
+                        rows.append(f"| {name} | {aero} | {mu:g} | {fm} | not converged ({p['diagnostics']['stage']}) |"
+                                    + " |" * 6)
+                        continue
+                    t, h = p["trim"], p["hub_loads"]
+                    pp = " / ".join(f"{h[k]['peak_to_peak']:.2e}" for k in SHEARS)
+                    c = p.get("closed_loop", {})
+                    cl = f"{c['final_ratio']:.1e}" if c else "—"
+                    d = p.get("relative_to_implicit")
+                    if fm == "implicit" or not d:
+                        rows.append(f"| {name} | {aero} | {mu:g} | {fm} | {t['theta0_deg']:.2f} / {t['alpha_deg']:.2f} | "
+                                    f"{pp} | | | | {cl} | |")
+                        continue
+                    dpp = " / ".join(f"{100 * d['hub_pp_relative'][k]:+.0f}" for k in SHEARS)
+                    oi = c.get("on_implicit_ratio") if c else None
+                    rows.append(f"| {name} | {aero} | {mu:g} | {fm} | {t['theta0_deg']:.2f} / {t['alpha_deg']:.2f} | {pp} | "
+                                f"{dpp} | {d['floquet_real_max_abs_difference']:.4f} | "
+                                f"{100 * d['T_relative']:+.0f} % | {cl} | {'—' if oi is None else f'{oi:.2f}'} |")
+    V["ord.side_table"] = "\n".join(rows)
+    rk = fs.restore_ranking(results)
+    V["ord.ranking"] = rk.split("\n\n", 1)[1].strip() if "\n\n" in rk else "n/a (no restore formulation in the study)"
+    V["ord.ranking_points"] = rk.split(" points")[0].split("over ")[-1] if rk else "0"
+    # The numbers of the verdict (mu 0.1-0.4 unless said; both cases and aerodynamic models).
+    def pts_of(fm, mu_min=0.0):
+        for r in results:
+            for p in r["points"]:
+                if p["formulation"] == fm and p["converged"] and p["mu"] >= mu_min - 1e-12 and "relative_to_implicit" in p:
+                    yield p
+    trim_max = lambda fm, mu_max=1.0: max(max(abs(p["relative_to_implicit"]["trim_deg"][k]) for k in ("theta0", "theta1s", "theta1c"))
+                                          for p in pts_of(fm) if p["mu"] <= mu_max + 1e-12)
+    V["ord.trim_ordered"] = f"{trim_max('ordered'):.2f}"
+    V["ord.alpha_ordered"] = f"{max(abs(p['relative_to_implicit']['trim_deg']['alpha']) for p in pts_of('ordered')):.2f}"
+    V["ord.trim_report_03"] = f"{trim_max('ordered-report', 0.3):.2f}"
+    V["ord.trim_report_04"] = f"{trim_max('ordered-report'):.2f}"
+    V["ord.floquet_ordered"] = f"{max(p['relative_to_implicit']['floquet_real_max_abs_difference'] for p in pts_of('ordered')):.4f}"
+    V["ord.floquet_report_03"] = f"{max(p['relative_to_implicit']['floquet_real_max_abs_difference'] for p in pts_of('ordered-report') if p['mu'] <= 0.3 + 1e-12):.4f}"
+    V["ord.lat_ordered"] = rng([100 * p["relative_to_implicit"]["hub_pp_relative"]["lateral_shear"] for p in pts_of("ordered", 0.2)], "{:+.0f}")
+    V["ord.vert_report"] = rng([100 * p["relative_to_implicit"]["hub_pp_relative"]["vertical_shear"] for p in pts_of("ordered-report")], "{:+.0f}")
+    V["ord.T_ordered"] = rng([100 * p["relative_to_implicit"]["T_relative"] for p in pts_of("ordered")])
+    V["ord.T_report"] = rng([100 * p["relative_to_implicit"]["T_relative"] for p in pts_of("ordered-report")])
+    cl = lambda fm, k: [p["closed_loop"][k] for p in pts_of(fm) if "closed_loop" in p and p["closed_loop"][k] is not None]
+    V["ord.cl_own"] = rng(cl("implicit", "final_ratio") + cl("ordered", "final_ratio") + cl("ordered-report", "final_ratio"), "{:.0e}")
+    V["ord.cl_settled"] = "all" if all(p["closed_loop"]["settled"] for fm in ORD_MAIN for p in pts_of(fm) if "closed_loop" in p) else "not all"
+    V["ord.cl_points"] = str(sum(1 for fm in ORD_MAIN for p in pts_of(fm) if "closed_loop" in p))
+    V["ord.on_impl_ordered"] = rng(cl("ordered", "on_implicit_ratio"), "{:.2f}")
+    V["ord.on_impl_report"] = rng(cl("ordered-report", "on_implicit_ratio"), "{:.2f}")
+    th = lambda fm: [100 * p["relative_to_implicit"]["closed_loop"]["theta_final_relative"] for p in pts_of(fm)
+                     if "closed_loop" in p["relative_to_implicit"]]
+    V["ord.theta_ordered"] = rng(th("ordered"))
+    V["ord.theta_report"] = rng(th("ordered-report"))
+    nconv = sum(1 for r in results for p in r["points"] if p["converged"])
+    V["ord.points"] = f"{nconv} of {sum(len(r['points']) for r in results)}"
+    # The fresh point against the study's.
+    fresh = J.j("ord_fresh")
+    if not fresh:
+        V["ord.fresh"] = "the fresh run failed (" + J.failure("ord_fresh") + ")"
+    else:
+        from_study = {}
+        for r in results:
+            if r["case"].endswith("soft_inplane.toml"):
+                for p in r["points"]:
+                    if p["aero"] == "quasisteady" and p["mu"] == 0.3 and p["formulation"] in ORD_MAIN:
+                        from_study[p["formulation"]] = p
+        worst = 0.0
+        n = 0
+        for p in fresh["points"]:
+            q = from_study.get(p["formulation"])
+            if not q:
+                continue
+            a, b = p["relative_to_implicit"], q["relative_to_implicit"]
+            vals = [(a["hub_pp_max_abs_relative"], b["hub_pp_max_abs_relative"]), (a["T_relative"], b["T_relative"]),
+                    (p["closed_loop"]["on_implicit_ratio"], q["closed_loop"]["on_implicit_ratio"]),
+                    (p["floquet_max_real"], q["floquet_max_real"])]
+            for x, y in vals:
+                worst = max(worst, abs(x - y))
+                n += 1
+        V["ord.fresh"] = (f"soft-in-plane, quasisteady, mu 0.3, {len(fresh['points'])} formulations run by this dossier: "
+                          f"largest difference to the study over {n} values (largest relative pp change, relative T "
+                          f"change, on-implicit |Z|/|Z0|, largest Floquet real part) {worst:.1e}")
+    # Figures: the N_b/rev shears per formulation, and the closed loop.
+    fig, axes = plt.subplots(len(results), 3, figsize=(14, 3.6 * len(results)), squeeze=False)
+    styles = {"quasisteady": "-", "unsteady": "--"}
+    for i, r in enumerate(results):
+        name = os.path.splitext(os.path.basename(r["case"]))[0]
+        for aero in r["aero"]:
+            for fm in ORD_MAIN:
+                ps = sorted((p for p in r["points"] if p["aero"] == aero and p["formulation"] == fm and p["converged"]),
+                            key=lambda p: p["mu"])
+                for j, k in enumerate(SHEARS):
+                    axes[i][j].semilogy([p["mu"] for p in ps], [p["hub_loads"][k]["peak_to_peak"] for p in ps],
+                                        "o" + styles[aero], label=f"{fm} ({aero[:5]})")
+        for j, k in enumerate(SHEARS):
+            axes[i][j].set_title(f"{name}: 4/rev pp {k.replace('_', ' ')} / I_b", fontsize=9)
+            axes[i][j].set_xlabel("mu")
+            axes[i][j].grid(True, alpha=0.3)
+        axes[i][0].legend(fontsize=7)
+    save(fig, os.path.join(figdir, "ord_hub_shears.png"), figs)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 3.8), squeeze=False)
+    for r in results:
+        name = os.path.splitext(os.path.basename(r["case"]))[0]
+        for aero in r["aero"]:
+            for fm in ("ordered", "ordered-report"):
+                ps = sorted((p for p in r["points"] if p["aero"] == aero and p["formulation"] == fm and p["converged"]
+                             and "closed_loop" in p), key=lambda p: p["mu"])
+                lab = f"{name} {aero[:5]} {fm}"
+                axes[0][0].plot([p["mu"] for p in ps], [p["closed_loop"]["on_implicit_ratio"] for p in ps], "o" + styles[aero], label=lab)
+                axes[0][1].plot([p["mu"] for p in ps], [100 * p["relative_to_implicit"]["T_relative"] for p in ps], "o" + styles[aero], label=lab)
+    axes[0][0].set_title("its HHC command on the implicit rotor: |Z| / |Z0|", fontsize=9)
+    axes[0][1].set_title("||T - T_implicit|| / ||T_implicit|| (%)", fontsize=9)
+    for ax in axes[0]:
+        ax.set_xlabel("mu")
+        ax.grid(True, alpha=0.3)
+    axes[0][0].legend(fontsize=6)
+    save(fig, os.path.join(figdir, "ord_closed_loop.png"), figs)
+
+
 def v_top(J, V, R):
     """The three largest remaining differences (numbers only; the ranking is in the template)."""
     for k in ("ch8t.qs_vc_ratio", "ch8t.u_vc_ratio", "ch10.hl_angle", "ch73.vert_ratio_03", "ch9.vert_ratio"):
@@ -1572,11 +1734,12 @@ def main():
         steps += [("ch72", lambda: v_ch72(J, V, R, figs, figdir)), ("ch73", lambda: v_ch73(J, V, R, figs, figdir)),
                   ("ch715", lambda: v_ch715(J, V, R, figs, figdir)), ("ch74", lambda: v_ch74(J, V, R, figs, figdir)),
                   ("ch8", lambda: v_ch8(J, V, R, figs, figdir)), ("ch9", lambda: v_ch9(J, V, R, figs, figdir)),
-                  ("ch10", lambda: v_ch10(J, V, R, figs, figdir)), ("ch11", lambda: v_ch11(J, V, R, figs, figdir))]
+                  ("ch10", lambda: v_ch10(J, V, R, figs, figdir)), ("ch11", lambda: v_ch11(J, V, R, figs, figdir)),
+                  ("ord", lambda: v_ord(J, V, R, figs, figdir))]
     for name, fn in steps:
         try:
             fn()
-        except (KeyError, TypeError, ValueError, ZeroDivisionError, IndexError) as e:
+        except (KeyError, TypeError, ValueError, ZeroDivisionError, IndexError, OSError) as e:
             V.fail(name, f"{type(e).__name__}: {e}")
             sys.stderr.write(f"dossier.py: group {name} failed: {type(e).__name__}: {e}\n")
     v_top(J, V, R)

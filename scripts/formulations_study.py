@@ -7,7 +7,10 @@ formulation and aerodynamic model).
   python3 scripts/formulations_study.py --bin build/bin --out docs/figures/formulations \
       --cases soft_inplane hingeless_offset5 --mu 0.1 0.2 0.3 0.4
 
-Also DIR/CASE_doc_tables.md: the two tables of docs/ordering.md section 6 in its compact form. A point
+Also DIR/CASE_doc_tables.md: the two tables of docs/ordering.md section 6 in its compact form;
+DIR/closed_loop.md: the HHC closed loop per formulation (with --closed-loop); DIR/study.json: every
+case's result without the per-exponent lists and matrices (what the dossier reads, scripts/dossier.py
+group "ord"; docs/formulations/ holds the committed one) with the run's command, date and commit. A point
 that does not converge is listed as not converged; the
 script exits 0 when every run produced its JSON (exit 0 or 3 of hhc-verify), 1 otherwise.
 """
@@ -214,6 +217,63 @@ def restore_ranking(results, mu_min=0.2):
             f"(cases x aerodynamic models x mu >= {mu_min:g}):\n\n" + "\n".join(lines) + "\n")
 
 
+def compact(result):
+    """The result without what the tables do not read (Floquet lists, T, Z0, the loop's command
+    history): per point the trim, the largest Floquet real part, the six peak-to-peak hub loads, the
+    scalar differences to implicit and the closed loop's scalars."""
+    pts = []
+    for p in result["points"]:
+        q = {k: p[k] for k in ("aero", "mu", "formulation", "converged")}
+        if not p["converged"]:
+            q["diagnostics"] = {"stage": p["diagnostics"]["stage"]}
+            pts.append(q)
+            continue
+        q["trim"] = p["trim"]
+        q["floquet_max_real"] = p["floquet_max_real"]
+        q["hub_loads"] = {k: {"peak_to_peak": v["peak_to_peak"]} for k, v in p["hub_loads"].items()}
+        if "transfer" in p:
+            q["transfer"] = {"residual_opt": p["transfer"]["residual_opt"]}
+        if "closed_loop" in p:
+            q["closed_loop"] = {k: v for k, v in p["closed_loop"].items() if k not in ("theta_deg", "control_status")}
+        if "relative_to_implicit" in p:
+            q["relative_to_implicit"] = {k: v for k, v in p["relative_to_implicit"].items() if k != "floquet"}
+        pts.append(q)
+    keep = {k: result[k] for k in ("case", "mu", "aero", "formulations", "transfer") if k in result}
+    if "closed_loop" in result:
+        keep["closed_loop"] = result["closed_loop"]
+    keep["points"] = pts
+    return keep
+
+
+def closed_loop_table(result):
+    """Markdown: the HHC closed loop per formulation (points with closed_loop)."""
+    lines = ["| aero | mu | formulation | |Z|/|Z0| after N (settled) | d vs implicit | final command |theta| (deg) | "
+             "d command (rel.) | d initial T (rel.) | its command on the implicit plant: |Z|/|Z0| |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for p in result["points"]:
+        if "closed_loop" not in p and p["converged"]:
+            continue
+        row = [p["aero"], f"{p['mu']:g}", p["formulation"]]
+        if not p["converged"]:
+            if p["diagnostics"]["stage"] != "closed loop" and p["formulation"] not in result.get("closed_loop", {}).get(
+                    "formulations", []):
+                continue
+            lines.append("| " + " | ".join(row + [f"not converged ({p['diagnostics']['stage']})"] + [""] * 5) + " |")
+            continue
+        c = p["closed_loop"]
+        d = p.get("relative_to_implicit", {}).get("closed_loop")
+        row += [f"{c['final_ratio']:.1e} after {c['iterations']} ({'yes' if c['settled'] else 'no'})"]
+        if d and p["formulation"] != "implicit":
+            oi = c.get("on_implicit_ratio")
+            row += [f"{d['final_ratio_difference']:+.1e}", f"{c['theta_final_norm_deg']:.3f}",
+                    f"{100 * d['theta_final_relative']:.0f} %", f"{100 * d['T_initial_relative']:.0f} %",
+                    "—" if oi is None else f"{oi:.2f}"]
+        else:
+            row += ["", f"{c['theta_final_norm_deg']:.3f}", "", "", ""]
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def figures(result, name, out):
     try:
         import matplotlib
@@ -264,6 +324,10 @@ def main():
     ap.add_argument("--no-plots", action="store_true")
     ap.add_argument("--from-json", action="store_true",
                     help="re-render the tables and figures from the JSON already in --out (no runs)")
+    ap.add_argument("--study-json", help="write the compact study.json (all cases) to this file "
+                    "(default DIR/study.json)")
+    ap.add_argument("--commit", help="with --from-json: the commit the runs were made on (default: git HEAD)")
+    ap.add_argument("--date", help="with --from-json: the date of the runs (default: DIR/CASE.json's time)")
     a = ap.parse_args()
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     os.makedirs(a.out, exist_ok=True)
@@ -295,6 +359,33 @@ def main():
             md.append(f"#### {stem}: attribution\n\n" + attribution(r))
         if not a.no_plots:
             figures(r, stem, a.out)
+    cl = [f"### {r['case']}\n\n" + closed_loop_table(r) for r in results if "closed_loop" in r]
+    if cl:
+        with open(os.path.join(a.out, "closed_loop.md"), "w") as f:
+            f.write("\n".join(cl))
+        md += ["### HHC closed loop per formulation\n\n" + "\n".join(cl)]
+    commit = a.commit
+    if not commit:
+        g = subprocess.run(["git", "-C", root, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE, text=True)
+        commit = g.stdout.strip() if g.returncode == 0 else "unknown"
+    date = a.date
+    if not date:
+        import time
+        t = os.path.getmtime(os.path.join(a.out, f"{os.path.splitext(os.path.basename(results[0]['case']))[0]}.json")) \
+            if results else time.time()
+        date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(t))
+    cmd = ["python3 scripts/formulations_study.py --bin BIN --out DIR --cases"] + a.cases + ["--mu"]
+    cmd += [f"{m:g}" for m in a.mu] + ["--aero"] + a.aero + (["--transfer"] if a.transfer else [])
+    if a.closed_loop:
+        cmd += ["--closed-loop", str(a.closed_loop)]
+        if a.closed_loop_formulations:
+            cmd += ["--closed-loop-formulations"] + a.closed_loop_formulations
+    cmd += ["--formulations"] + a.formulations
+    study = {"meta": {"command": " ".join(cmd), "date": date, "commit": commit},
+             "results": [compact(r) for r in results]}
+    with open(a.study_json or os.path.join(a.out, "study.json"), "w") as f:
+        json.dump(study, f, indent=0, sort_keys=False)
+        f.write("\n")
     rk = restore_ranking(results)
     if rk:
         with open(os.path.join(a.out, "restore_ranking.md"), "w") as f:

@@ -2,6 +2,7 @@
 #   verify_formulations_quick (default suite): soft-in-plane rotor, mu 0.3, quasisteady, implicit /
 #     ordered / ordered-report, compared with the recorded differences of
 #     verify/formulations/soft_inplane_quick.json (tests/scripts/formulations_quick.py).
+#   run_formulations (default suite): hhcsim run --quick --formulations ordered (see below).
 #   verify_formulations_long (label "long"): the side-by-side study of docs/ordering.md for the
 #     soft-in-plane and hingeless_offset5 rotors, both aerodynamic models, mu 0.1-0.4, into the build
 #     tree (scripts/formulations_study.py; a point that does not converge is listed, not an error).
@@ -13,6 +14,11 @@ if(TARGET hhc-verify AND TARGET hhcsim AND EXISTS /usr/bin/python3)
   add_test(NAME verify_formulations_restore COMMAND /usr/bin/python3
     ${PROJECT_SOURCE_DIR}/tests/scripts/formulations_restore.py $<TARGET_FILE:hhc-verify> ${PROJECT_SOURCE_DIR})
   set_tests_properties(verify_formulations_restore PROPERTIES LABELS "verify" TIMEOUT 1200)
+  # hhcsim run --formulations: the run's own files byte-identical to the golden run_quick, the
+  # comparison equal to hhc-verify formulations' (shared code; tests/scripts/run_formulations.py).
+  add_test(NAME run_formulations COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/scripts/run_formulations.py
+    $<TARGET_FILE:hhcsim> $<TARGET_FILE:hhc-verify> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(run_formulations PROPERTIES LABELS "cli" TIMEOUT 600)
   add_test(NAME verify_formulations_long COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/formulations_study.py
     --bin $<TARGET_FILE_DIR:hhc-verify> --out ${CMAKE_CURRENT_BINARY_DIR}/formulations_long --no-plots)
   set_tests_properties(verify_formulations_long PROPERTIES LABELS "long" TIMEOUT 7200)
