@@ -108,6 +108,7 @@ MEASURES = [
     ("alpha", "|shaft angle change| (deg)", lambda d: abs(d["trim_deg"]["alpha"])),
     ("Floquet", "largest |change of a tracked real part| (/rev)", lambda d: d["floquet_real_max_abs_difference"]),
     ("T", "||T - T_implicit|| / ||T_implicit||", lambda d: d.get("T_relative")),
+    ("HHC", "relative change of the linear-optimal HHC command -T^+ Z0", lambda d: d.get("theta_opt_relative")),
 ]
 
 
