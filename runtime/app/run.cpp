@@ -69,6 +69,7 @@ studies::FormulationsPlan formulations_plan(const RunOptions& o) {
   fp.mu = o.formulations_mu.empty() ? std::vector<double>{o.plan.hhc_mu} : o.formulations_mu;
   fp.transfer = true;
   fp.closed_loop = kFormulationsLoop;
+  fp.solver = o.plan.solver;
   return fp;
 }
 

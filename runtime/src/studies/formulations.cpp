@@ -126,7 +126,7 @@ bool closed_loop(const analysis::RotorAnalysis& rotor, const response::Controls&
 // exponents and the hub loads at the trimmed controls (the HHC plant's evaluation at theta = 0,
 // N_b/rev shears objective), with `transfer` its exact T, with `closed` the closed loop.
 Point run_point(const analysis::RotorAnalysis& rotor, const std::string& aero, const std::string& formulation,
-                double mu, bool transfer, int closed, const trim::TrimVariables* start) {
+                double mu, bool transfer, int closed, response::PeriodicSolver solver, const trim::TrimVariables* start) {
   const auto t0 = std::chrono::steady_clock::now();
   const Case& c = rotor.rotor_case();
   Point p;
@@ -138,6 +138,7 @@ Point run_point(const analysis::RotorAnalysis& rotor, const std::string& aero, c
   trim::FullTrimOptions fo;
   fo.model = formulation_model(aero, formulation);
   fo.response.harmonics = c.discretization.harmonics;
+  fo.response.solver = solver;
   fo.harmonics = fo.response.harmonics;
   const auto tr = rotor.full_trim(mu, fo, start);
   p.started_from_previous = start != nullptr;
@@ -153,6 +154,7 @@ Point run_point(const analysis::RotorAnalysis& rotor, const std::string& aero, c
   hhcloop::PlantOptions po;
   po.model = fo.model;
   po.response.harmonics = c.discretization.harmonics;
+  po.response.solver = solver;
   po.objective = hhcloop::Objective::shears;
   p.ctl = ctl, p.po = po;
   const auto plant = rotor.plant(ctl, po);
@@ -349,6 +351,7 @@ json compare_formulations(const analysis::RotorAnalysis& rotor, const std::strin
   out["formulations"] = plan.formulations;
   out["transfer"] = plan.transfer;
   out["continuation"] = plan.continuation;
+  out["solver"] = response::to_string(plan.solver);
   if (plan.closed_loop > 0) {
     json cf = json::array();
     for (const auto& f : plan.formulations)
@@ -371,7 +374,7 @@ json compare_formulations(const analysis::RotorAnalysis& rotor, const std::strin
       for (const auto& f : plan.formulations) {
         progress.start(aero, mu, f);
         const auto prev = previous.find(f);
-        pts.push_back(run_point(rotor, aero, f, mu, plan.transfer, plan.closed_loop_for(f) ? plan.closed_loop : 0,
+        pts.push_back(run_point(rotor, aero, f, mu, plan.transfer, plan.closed_loop_for(f) ? plan.closed_loop : 0, plan.solver,
                                 plan.continuation && prev != previous.end() ? &prev->second : nullptr));
         if (pts.back().converged) previous[f] = pts.back().x;
         else previous.erase(f);

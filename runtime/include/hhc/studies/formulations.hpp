@@ -36,6 +36,8 @@ struct FormulationsPlan {
   // The formulations that run the closed loop (empty: every formulation of the plan).
   std::vector<std::string> closed_loop_formulations;
   bool continuation = false;  // start each trim from the same formulation's trim at the previous mu
+  // The periodic solver of every trim, response and HHC plant (hhcsim run --solver).
+  response::PeriodicSolver solver = response::PeriodicSolver::quasilinearization;
   bool closed_loop_for(const std::string& formulation) const;
 };
 
