@@ -1530,7 +1530,7 @@ def v_ord(J, V, R, figs, figdir):
     fs = ord_module()
     results = study["results"]
     meta = study["meta"]
-    V["ord.meta"] = f"`{meta['command']}` on commit {meta['commit']}, {meta['date']}"
+    V["ord.meta"] = f"commit {meta['commit']}, {meta['date']}:\n\n```\n{meta['command']}\n```"
     # Side by side: per case, aero, mu, the three formulations.
     rows = []
     key = lambda p: (p["aero"], p["mu"], p["formulation"])
