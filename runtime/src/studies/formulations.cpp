@@ -83,7 +83,10 @@ std::vector<double> vec(const Eigen::VectorXd& v) { return std::vector<double>(v
 // did not converge.
 bool closed_loop(const analysis::RotorAnalysis& rotor, const response::Controls& ctl, const hhcloop::PlantOptions& po,
                  int iterations, ClosedLoop& cl, std::string& failure) {
-  const auto plant = rotor.plant(ctl, po);
+  // The loop's exponents are not reported: no Floquet analysis (it does not change the responses).
+  hhcloop::PlantOptions lpo = po;
+  lpo.response.floquet = false;
+  const auto plant = rotor.plant(ctl, lpo);
   hhcloop::ClosedLoopOptions lo;
   lo.controller = hhcloop::ControllerKind::deterministic;
   lo.mode = control::Model::kGlobal;
@@ -385,7 +388,9 @@ json compare_formulations(const analysis::RotorAnalysis& rotor, const std::strin
         if (p.formulation == "implicit") ref = &p;
       // Each formulation's final HHC command on the implicit plant (one response each).
       if (ref && ref->converged && ref->closed.run) {
-        const auto plant = rotor.plant(ref->ctl, ref->po);
+        hhcloop::PlantOptions ipo = ref->po;
+        ipo.response.floquet = false;  // only Z is read
+        const auto plant = rotor.plant(ref->ctl, ipo);
         for (auto& p : pts) {
           if (!p.converged || !p.closed.run || &p == ref) continue;
           const auto& e = plant->evaluate(p.closed.theta.back());
