@@ -52,7 +52,8 @@ const Fixture& fixture() {
 
 enum class Transfer { increments, exact };
 
-void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transfer) {
+void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transfer,
+              response::PeriodicSolver solver = response::PeriodicSolver::quasilinearization) {
   const auto& f = fixture();
   constexpr double mu = 0.3;
   double trim_ms = 0.0, transfer_ms = 0.0, loop_ms = 0.0, responses = 0.0;
@@ -61,6 +62,7 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
     double t0 = cpu_now();
     trim::FullTrimOptions fo;
     fo.model.aero = aero;
+    fo.response.solver = solver;
     const auto t = f.rotor.trim(analysis::TrimMethod::full, mu, fo);
     if (!t.converged) {
       state.SkipWithError(("trim did not converge: " + t.failure).c_str());
@@ -71,6 +73,7 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
     po.model.aero = aero;
     po.response.harmonics = f.rotor.rotor_case().discretization.harmonics;
     po.response.tolerance = 1e-6;
+    po.response.solver = solver;
     po.objective = hhcloop::Objective::shears;
     hhcloop::ClosedLoopOptions lo;  // the CLI defaults: fixed-gain, global, later noise, lambda 1
     lo.controller = hhcloop::ControllerKind::fixed_gain;
@@ -81,7 +84,7 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
     hhcloop::NonlinearPlant plant(f.rotor, ctl, po);  // the model at the trimmed collective
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
     const hhcloop::TransferResult T0 = transfer == Transfer::increments
-                                           ? hhcloop::transfer_matrix_increments(plant, zero, 1.0 / 3.0)
+                                           ? hhcloop::transfer_matrix_increments(plant, zero, 1.0 / 3.0, false)
                                            : hhcloop::transfer_matrix_exact(plant, zero, 1e-3);
     if (!T0.converged) {
       state.SkipWithError(("response did not converge: " + T0.diagnostics.failure).c_str());
@@ -115,6 +118,13 @@ void BM_HHC_Increments_Quasisteady(benchmark::State& s) { hhc_loop(s, response::
 void BM_HHC_Exact_Quasisteady(benchmark::State& s) { hhc_loop(s, response::AeroModel::quasisteady, Transfer::exact); }
 void BM_HHC_Increments_Unsteady(benchmark::State& s) { hhc_loop(s, response::AeroModel::unsteady, Transfer::increments); }
 void BM_HHC_Exact_Unsteady(benchmark::State& s) { hhc_loop(s, response::AeroModel::unsteady, Transfer::exact); }
+// The same loop with every trim and plant response by harmonic balance (hhcsim hhc --solver harmonic-balance).
+void BM_HHC_Increments_Quasisteady_HB(benchmark::State& s) {
+  hhc_loop(s, response::AeroModel::quasisteady, Transfer::increments, response::PeriodicSolver::harmonic_balance);
+}
+void BM_HHC_Increments_Unsteady_HB(benchmark::State& s) {
+  hhc_loop(s, response::AeroModel::unsteady, Transfer::increments, response::PeriodicSolver::harmonic_balance);
+}
 
 }  // namespace
 
@@ -123,4 +133,6 @@ BENCHMARK(BM_HHC_Increments_Quasisteady)->Unit(benchmark::kMillisecond)->Iterati
 BENCHMARK(BM_HHC_Exact_Quasisteady)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_HHC_Increments_Unsteady)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_HHC_Exact_Unsteady)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_HHC_Increments_Quasisteady_HB)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_HHC_Increments_Unsteady_HB)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_MAIN();

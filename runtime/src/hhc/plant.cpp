@@ -273,17 +273,24 @@ TransferResult transfer_matrix_exact(NonlinearPlant& plant, const Eigen::VectorX
 }
 
 TransferResult transfer_matrix_increments(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
-                                          double step_deg) {
+                                          double step_deg, bool increments_floquet) {
   TransferResult out;
+  const bool floquet = plant.options().response.floquet;
+  int calls = 0;  // identify_by_perturbation evaluates the baseline first
   try {
     const auto p = control::identify_by_perturbation(
-        [&plant](const Eigen::VectorXd& th) { return measure_or_unwind(plant, th); }, theta_base_deg, step_deg);
+        [&](const Eigen::VectorXd& th) {
+          if (calls++ == 1 && !increments_floquet) plant.set_floquet(false);
+          return measure_or_unwind(plant, th);
+        },
+        theta_base_deg, step_deg);
     out.T = p.T;
     out.Z_base = p.Z_base;
   } catch (const Failed& f) {
     out.converged = false;
     out.diagnostics = f.f;
   }
+  plant.set_floquet(floquet);
   return out;
 }
 
@@ -465,7 +472,8 @@ ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions&
     if (!baseline.converged) return fail(baseline.diagnostics);
     res.Z_baseline = baseline.Z;
   } else {
-    const auto p = transfer_matrix_increments(plant, zero, 1.0 / 3.0);
+    // The increments' exponents are not reported (the baseline's are: it is evaluation 0).
+    const auto p = transfer_matrix_increments(plant, zero, 1.0 / 3.0, false);
     if (!p.converged) return fail(p.diagnostics);
     res.T_initial = p.T;
     res.Z_baseline = p.Z_base;

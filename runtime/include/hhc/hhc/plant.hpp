@@ -194,9 +194,10 @@ class NonlinearPlant {
 // Open loop (chapter VIII).
 
 // Section 8.4, Eqn 8.2: T(:,k) = (Z(theta_base + step e_k) - Z(theta_base)) / step, step in degrees
-// (the report: 1/3 deg). Returns Z_base too.
+// (the report: 1/3 deg). Returns Z_base too. increments_floquet = false: the six perturbed responses
+// skip the Floquet analysis (their exponents are not read; the baseline keeps it as configured).
 TransferResult transfer_matrix_increments(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg,
-                                                       double step_deg = 1.0 / 3.0);
+                                          double step_deg = 1.0 / 3.0, bool increments_floquet = true);
 // Central differences of the converged nonlinear response, (Z(+h e_k) - Z(-h e_k)) / 2h: the
 // derivative dZ/dtheta at theta_base to O(h^2) (the "exact" transfer matrix up to the response
 // tolerance; see docs/hhc.md for the choice of h).
@@ -284,7 +285,7 @@ struct ClosedLoopResult {
   Eigen::VectorXd Z_baseline;
   std::vector<control::IterationRecord> records;  // records[0] = baseline (theta = 0)
   std::vector<PlantEvaluation> evaluations;       // one per record (same order)
-  std::vector<PlantEvaluation> increments;        // the 6 responses of the initial T
+  std::vector<PlantEvaluation> increments;        // the 6 responses of the initial T (no Floquet exponents)
   ControlSetup setup;                             // identifier + controller, for continue_loop
   double noise_scale = 1.0;                       // factor applied to the Kalman variances
 };
