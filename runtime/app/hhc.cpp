@@ -55,10 +55,6 @@ struct HhcOptions {
   double load_step = 1e-3;
 };
 
-response::PeriodicSolver periodic_solver(const HhcOptions& o) {
-  return o.solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance : response::PeriodicSolver::quasilinearization;
-}
-
 response::ModelOptions model_options(const HhcOptions& o) {
   response::ModelOptions mo;
   mo.aero = o.aero == "quasisteady" ? response::AeroModel::quasisteady : response::AeroModel::unsteady;
@@ -71,7 +67,7 @@ trim::FullTrimOptions full_trim_options(const HhcOptions& o) {
   trim::FullTrimOptions fo;
   fo.model = model_options(o);
   fo.harmonics = o.harmonics;
-  fo.response.solver = periodic_solver(o);
+  fo.response.solver = response::parse_periodic_solver(o.solver);
   fo.verbose = o.verbose;
   return fo;
 }
@@ -111,7 +107,7 @@ hhcloop::PlantOptions plant_options(const HhcOptions& o, const Case& c) {
   po.convention = hhcloop::parse_hhc_convention(o.convention);
   po.response.harmonics = o.harmonics > 0 ? o.harmonics : c.discretization.harmonics;
   po.response.tolerance = o.tolerance;
-  po.response.solver = periodic_solver(o);
+  po.response.solver = response::parse_periodic_solver(o.solver);
   po.objective = hhcloop::parse_objective(o.objective);
   po.inputs = parse_inputs(o.inputs);
   return po;

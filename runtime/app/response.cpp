@@ -153,8 +153,7 @@ response::ResponseOptions response_options(const SimOptions& o, const Case& c) {
   ro.verbose = o.verbose;
   // The same solver for the trim's responses and the reported one: the trim converges the model the
   // response reports (docs/trim.md).
-  ro.solver = o.solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance
-                                             : response::PeriodicSolver::quasilinearization;
+  ro.solver = response::parse_periodic_solver(o.solver);
   return ro;
 }
 

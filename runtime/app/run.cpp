@@ -299,8 +299,7 @@ void register_run(CLI::App& app, Action& action) {
                 "the output is the same for every N")
       ->check(CLI::Range(1, 256));
   s->callback([o, &action]() {
-    o->plan.solver = o->solver == "harmonic-balance" ? response::PeriodicSolver::harmonic_balance
-                                                     : response::PeriodicSolver::quasilinearization;
+    o->plan.solver = response::parse_periodic_solver(o->solver);
     action = [o]() { return run_studies(*o); };
   });
 }

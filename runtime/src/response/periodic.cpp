@@ -37,6 +37,12 @@ const char* to_string(PeriodicSolver s) {
   return s == PeriodicSolver::harmonic_balance ? "harmonic-balance" : "quasilinearization";
 }
 
+PeriodicSolver parse_periodic_solver(const std::string& name) {
+  for (const auto s : {PeriodicSolver::quasilinearization, PeriodicSolver::harmonic_balance})
+    if (name == to_string(s)) return s;
+  throw std::invalid_argument("periodic solver: expected quasilinearization or harmonic-balance, got '" + name + "'");
+}
+
 std::vector<std::string> mode_labels(const structure::ModeSet& modes) {
   std::vector<std::string> l;
   for (const auto& m : modes.modes()) l.push_back(structure::to_string(m.dominant));

@@ -186,7 +186,7 @@ HhcStudy hhc_study(const analysis::RotorAnalysis& rotor, const TrimRow& t, const
   // evaluations keep it (hhc.json).
   const bool floquet = plant->options().response.floquet;
   plant->set_floquet(false);
-  const auto inc = hhcloop::transfer_matrix_increments(*plant, Eigen::VectorXd::Zero(6), h.step_deg, false);
+  const auto inc = hhcloop::transfer_matrix_increments(*plant, Eigen::VectorXd::Zero(6), h.step_deg);
   plant->set_floquet(floquet);
   if (inc.converged) {
     h.transfer.T = inc.T;

@@ -23,6 +23,8 @@ enum class Convergence { norm, sum };
 // the Fourier coefficients (harmonic_balance.hpp).
 enum class PeriodicSolver { quasilinearization, harmonic_balance };
 const char* to_string(PeriodicSolver s);
+// The inverse of to_string ("quasilinearization" | "harmonic-balance"); std::invalid_argument otherwise.
+PeriodicSolver parse_periodic_solver(const std::string& name);
 
 struct ResponseOptions {
   int harmonics = 5;           // NH (section 3.4.1)
