@@ -18,6 +18,7 @@
 #include <complex>
 #include <limits>
 #include <tuple>
+#include <unordered_map>
 #include <numeric>
 #include <stdexcept>
 
@@ -409,17 +410,51 @@ struct FloquetData {
     }
     if (psi == cur_psi) return;  // the same azimuth again (the structured integrator's stages)
     cur_psi = psi;
+    const Eigen::VectorXd* v = &packed_at;
+    if (cache_points) {
+      // The structured integrator's passes (N, 2N, 4N, ... steps) meet the same azimuths again: an
+      // azimuth already interpolated (the same double) is taken from the cache, bit for bit.
+      const auto it = cache.find(psi);
+      if (it != cache.end()) v = &it->second;
+      else v = &(cache[psi] = interpolate(psi));
+    } else {
+      packed_at = interpolate(psi);
+    }
+    Eigen::Index o = 0;
+    for (Eigen::MatrixXd* M : {&cur.Kq, &cur.P, &cur.Gq, &cur.Qydd}) {
+      Eigen::Map<Eigen::VectorXd>(M->data(), M->size()) = v->segment(o, M->size());
+      o += M->size();
+    }
+  }
+  // The cache filled for every azimuth of `psi` not in it yet, by one matrix product.
+  void prefetch(const std::vector<double>& psi) {
+    std::vector<double> miss;
+    for (double p : psi)
+      if (cache.find(p) == cache.end() && std::find(miss.begin(), miss.end(), p) == miss.end()) miss.push_back(p);
+    if (miss.empty()) return;
+    const int nh = (table_n - 1) / 2;
+    Eigen::MatrixXd T(2 * nh + 1, static_cast<Eigen::Index>(miss.size()));
+    for (std::size_t j = 0; j < miss.size(); ++j) {
+      const double p = miss[j];
+      const Eigen::Index c = static_cast<Eigen::Index>(j);
+      T(0, c) = 1.0;
+      for (int h = 1; h <= nh; ++h) T(2 * h - 1, c) = std::cos(h * p), T(2 * h, c) = std::sin(h * p);
+    }
+    const Eigen::MatrixXd R = packed * T;
+    for (std::size_t j = 0; j < miss.size(); ++j) cache.emplace(miss[j], R.col(static_cast<Eigen::Index>(j)));
+  }
+  // The packed blocks at psi from the table.
+  Eigen::VectorXd interpolate(double psi) {
     const int nh = (table_n - 1) / 2;
     trig.resize(2 * nh + 1);
     trig(0) = 1.0;
     for (int h = 1; h <= nh; ++h) trig(2 * h - 1) = std::cos(h * psi), trig(2 * h) = std::sin(h * psi);
-    packed_at.noalias() = packed * trig;
-    Eigen::Index o = 0;
-    for (Eigen::MatrixXd* M : {&cur.Kq, &cur.P, &cur.Gq, &cur.Qydd}) {
-      Eigen::Map<Eigen::VectorXd>(M->data(), M->size()) = packed_at.segment(o, M->size());
-      o += M->size();
-    }
+    Eigen::VectorXd r;
+    r.noalias() = packed * trig;
+    return r;
   }
+  bool cache_points = false;  // the structured integrator only (CVODE's azimuths do not repeat)
+  std::unordered_map<double, Eigen::VectorXd> cache;
 };
 
 int floquet_rhs(sunrealtype t, N_Vector Z, N_Vector Zd, void* user) {
@@ -457,6 +492,7 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
     // Lawson RK4 with the constant 2 x 2 blocks of 4.21 exact: exp([0 1; A21 A22] tau) per station,
     // for the one fraction tau = h/2 the scheme uses (cached).
     tol = opt.augmented_tolerance;
+    d.cache_points = d.table_n > 0;
     double tau_cached = std::numeric_limits<double>::quiet_NaN();
     std::vector<Eigen::Matrix2d> E(static_cast<std::size_t>(ns));
     SplitPeriodicSystem S;
@@ -474,6 +510,7 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
       As.bottomRows(m) = Km;
     }
     Eigen::MatrixXd Es, top;
+    if (d.cache_points) S.prepare = [&](const std::vector<double>& psi) { d.prefetch(psi); };
     S.apply_N = [&](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) {
       d.at(psi);
       ++d.rhs;
@@ -571,6 +608,13 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   label_exponents(es.eigenvectors(), m, ns, labels, sx, all, &unresolved);
   std::vector<AugmentedExponent> avg;
   label_exponents(eb.eigenvectors(), m, ns, labels, sx, avg);
+  for (int i = 0; i < n; ++i) {
+    if (!avg[static_cast<std::size_t>(i)].structural) continue;
+    FloquetExponent e = avg[static_cast<std::size_t>(i)];
+    e.real = lb(i).real();
+    e.imag = lb(i).imag();
+    out.averaged.push_back(e);
+  }
   // Branch of each resolved multiplier: the closest exp(2 pi lambda) of the averaged system.
   std::vector<bool> used(static_cast<std::size_t>(n), false);
   for (int j = 0; j < n; ++j) {
@@ -665,7 +709,7 @@ bool full_floquet(const BladeModel& model, const Controls& c, const ResponseOpti
     r.failure = out.failure;
     return false;
   }
-  place_full_on_branches(model, c, r.y, H, opt, labels, out.structural);
+  place_full_on_branches(out.averaged, out.structural);
   r.transition = out.transition;
   r.floquet.assign(out.structural.begin(), out.structural.end());
   r.time_total_s += out.time_s;

@@ -190,35 +190,7 @@ void place_on_branches(std::vector<FloquetExponent>& floquet, const std::vector<
   place_on_branches(p, averaged);
 }
 
-void place_full_on_branches(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
-                            const ResponseOptions& opt, const std::vector<std::string>& labels,
-                            std::vector<AugmentedExponent>& structural) {
-  const std::vector<StationAero> aero = station_aero(model);
-  const int m = model.modes(), ns = static_cast<int>(aero.size()), n = 2 * m + 2 * ns;
-  const int NB = 16;  // as augmented_floquet's averaged system
-  Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(n, n);
-  AugmentedBlocks b;
-  Eigen::VectorXd a, ad, add, h;
-  for (int j = 0; j < NB; ++j) {
-    const double psi = 2 * M_PI * j / NB;
-    y.eval(psi, &a, &ad, &add);
-    H.eval(psi, &h, nullptr, nullptr);
-    augmented_blocks(model, a, ad, add, psi, c, std::vector<double>(h.data(), h.data() + h.size()), opt.jacobian,
-                     opt.fd_step, b);
-    Abar += augmented_matrix(b, aero) / NB;
-  }
-  Eigen::EigenSolver<Eigen::MatrixXd> eb(Abar);
-  const std::vector<double> sx = aero_x(aero);
-  std::vector<AugmentedExponent> id;
-  label_exponents(eb.eigenvectors(), m, ns, labels, sx, id);
-  std::vector<FloquetExponent> averaged;
-  for (int i = 0; i < n; ++i) {
-    if (!id[static_cast<std::size_t>(i)].structural) continue;
-    FloquetExponent e = id[static_cast<std::size_t>(i)];
-    e.real = eb.eigenvalues()(i).real();
-    e.imag = eb.eigenvalues()(i).imag();
-    averaged.push_back(e);
-  }
+void place_full_on_branches(const std::vector<FloquetExponent>& averaged, std::vector<AugmentedExponent>& structural) {
   std::vector<FloquetExponent*> p;
   for (auto& e : structural)
     if (e.resolved) p.push_back(&e);

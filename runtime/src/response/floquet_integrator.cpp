@@ -73,6 +73,15 @@ Eigen::MatrixXd lawson_pass(const SplitPeriodicSystem& S, double T, int N, long&
   const double h = T / N;
   Eigen::MatrixXd Z = Eigen::MatrixXd::Identity(n, n), K1(n, n), K2(n, n), K3(n, n), K4(n, n), W(n, n), EZh(n, n),
                   EZ2(n, n);
+  if (S.prepare) {  // the azimuths of the loop below, computed the same way
+    std::vector<double> psi;
+    psi.reserve(static_cast<std::size_t>(3 * N));
+    for (int s = 0; s < N; ++s) {
+      const double t = s * h;
+      psi.push_back(t), psi.push_back(t + 0.5 * h), psi.push_back(t + h);
+    }
+    S.prepare(psi);
+  }
   for (int s = 0; s < N; ++s) {
     const double t = s * h;
     S.apply_N(t, Z, K1);

@@ -135,6 +135,9 @@ AugmentedHover solve_hover_full(const BladeModel& model, const Controls& control
 struct AugmentedFloquet {
   Eigen::MatrixXd transition;                  // n x n
   std::vector<AugmentedExponent> structural, aerodynamic;
+  // The psi-averaged augmented matrix's (16 azimuths) structural eigenvalues, identified by
+  // label_exponents: the physical branches of place_full_on_branches.
+  std::vector<FloquetExponent> averaged;
   long model_evaluations = 0, rhs_evaluations = 0;
   int steps = 0;                  // structured integrator: steps of the accepted (finer) pass
   double error_estimate = 0.0;    // structured integrator: its Richardson estimate (relative)

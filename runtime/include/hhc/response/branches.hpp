@@ -63,12 +63,11 @@ void place_on_branches(const std::vector<FloquetExponent*>& floquet, const std::
 void place_on_branches(std::vector<FloquetExponent>& floquet, const std::vector<FloquetExponent>& averaged);
 
 // The same rule for the full linearization's Floquet exponents (augmented_floquet's structural
-// exponents, resolved ones), a post-pass about the same converged response (y, H): the averaged
-// augmented matrix (16 azimuths, augmented_blocks/augmented_matrix) identified by label_exponents;
+// exponents, resolved ones): `averaged` = AugmentedFloquet::averaged, the structural eigenvalues of
+// the averaged augmented matrix (16 azimuths, augmented_blocks/augmented_matrix) identified by
+// label_exponents, which augmented_floquet computes about the same converged response (y, H);
 // `structural` re-sorted by (mode, -imag) like split_exponents.
-void place_full_on_branches(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries& H,
-                            const ResponseOptions& opt, const std::vector<std::string>& labels,
-                            std::vector<AugmentedExponent>& structural);
+void place_full_on_branches(const std::vector<FloquetExponent>& averaged, std::vector<AugmentedExponent>& structural);
 
 // The MAC |a^H b|^2 / (|a|^2 |b|^2) of two complex vectors (0 when one is zero).
 double mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b);

@@ -69,6 +69,9 @@ struct SplitPeriodicSystem {
   std::function<void(double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y)> apply_N;
   // X <- exp(A0 tau) X, for the step fractions tau the method uses (tau in [0, h]).
   std::function<void(double tau, Eigen::MatrixXd& X)> apply_exp_A0;
+  // Optional: told before a pass every azimuth at which that pass will call apply_N (the same
+  // doubles, in any order, repeats allowed), so that N(psi) can be prepared for all of them at once.
+  std::function<void(const std::vector<double>& psi)> prepare;
 };
 
 // Phi(period) of the split system by Lawson's integrating-factor method on the classical
