@@ -20,6 +20,12 @@ using namespace hhc;
 
 namespace {
 
+Eigen::VectorXd pack(const trim::TrimVariables& x) {
+  Eigen::VectorXd v(5);
+  v << x.lambda, x.theta0, x.theta1s, x.theta1c, x.alpha;
+  return v;
+}
+
 std::string case_path(const std::string& name) { return std::string(HHC_SOURCE_DIR) + "/cases/" + name + ".toml"; }
 
 // The reported response of a trim, as hhcsim response / run compute it (the pipeline's response on
@@ -44,17 +50,19 @@ double reported_residual(const analysis::RotorAnalysis& rotor, double mu, const 
   return mx;
 }
 
-void check_case(const std::string& name, double mu, response::AeroModel aero) {
+void check_case(const std::string& name, double mu, response::AeroModel aero,
+                trim::TrimAccelerator accelerator = trim::TrimAccelerator::reduced) {
   const analysis::RotorAnalysis rotor(load_case(case_path(name)));
   const Case& c = rotor.rotor_case();
   trim::FullTrimOptions o;
   o.model.aero = aero;
+  o.accelerator = accelerator;
   const auto t = rotor.full_trim(mu, o);
   ASSERT_TRUE(t.converged) << name << " mu " << mu << ": " << t.failure;
   double CT = 0;
   const double res = reported_residual(rotor, mu, t, aero, &CT);
   std::cout << "[measured] " << name << " " << response::to_string(aero) << " mu " << mu << ": " << t.model_label
-            << ", " << t.accelerator_evaluations << " accelerator + " << t.response_evaluations
+            << ", " << t.accelerator_evaluations << " accelerator (" << t.accelerator << ") + " << t.response_evaluations
             << " reported responses (" << t.jacobian_refreshes << " FD Jacobians), " << t.time_accelerator_s << " + "
             << t.time_reported_s << " s; trim residual " << t.residual_norm << ", reported max |FT|/C_W " << res
             << ", C_T/C_W " << CT / c.rotor.weight_coefficient << "\n";
@@ -63,6 +71,38 @@ void check_case(const std::string& name, double mu, response::AeroModel aero) {
 }
 
 }  // namespace
+
+// The accelerator of the quasi-Newton trim (docs/trim.md, "The accelerator"): the reduced model (the
+// default) or the Newton trim with the harmonic-balance sensitivity on the same reported model.
+// Both converge the same quasilinearization residuals, so their trims differ by what the tolerance
+// allows: |du| <= ||J^-1|| (|F_a| + |F_b|), J the trim Jacobian, F the final residuals of each.
+TEST(TrimReported, AcceleratorsConvergeTheSameTrim) {
+  const analysis::RotorAnalysis rotor(load_case(case_path("soft_inplane")));
+  for (auto aero : {response::AeroModel::quasisteady, response::AeroModel::unsteady}) {
+    trim::FullTrimOptions o;
+    o.model.aero = aero;
+    o.accelerator = trim::TrimAccelerator::harmonic_balance;
+    const auto a = rotor.full_trim(0.3, o);
+    ASSERT_TRUE(a.converged) << a.failure;
+    EXPECT_EQ(a.algorithm, trim::TrimAlgorithm::quasi_newton);
+    EXPECT_EQ(a.accelerator, "newton-hb");
+    o.accelerator = trim::TrimAccelerator::reduced;  // the default
+    const auto b = rotor.full_trim(0.3, o);
+    ASSERT_TRUE(b.converged) << b.failure;
+    EXPECT_EQ(b.accelerator, "reduced");
+    Eigen::MatrixXd J;
+    ASSERT_TRUE(trim::trim_jacobian_hb(rotor, 0.3, o, a.x, J));
+    const Eigen::VectorXd ua = pack(a.x), ub = pack(b.x);
+    const double bound = J.inverse().norm() * (a.residual_norm + b.residual_norm);
+    std::cout << "[measured] soft_inplane " << response::to_string(aero) << " mu 0.3: newton-hb accelerator "
+              << a.accelerator_evaluations << " + " << a.response_evaluations << " responses, reduced "
+              << b.accelerator_evaluations << " + " << b.response_evaluations << "; |du| " << (ua - ub).norm()
+              << " rad (bound " << bound << ")\n";
+    EXPECT_LE((ua - ub).norm(), bound);
+    // The quasilinearization responses the Broyden iteration needs after the harmonic-balance trim.
+    EXPECT_LE(a.response_evaluations, 3);
+  }
+}
 
 // The example: hover, torsionally stiff rotor (C_T was 4 % below C_W with the reduced trim,
 // whose four modes had no torsion mode).
@@ -122,5 +162,7 @@ TEST(TrimReported, AllCasesAllMuLong) {
   for (const char* name : {"soft_inplane", "stiff_inplane", "torsionally_stiff", "articulated_offset5",
                            "hingeless_offset5", "oh6a"})
     for (double mu : {0.0, 0.1, 0.2, 0.3, 0.4})
-      for (auto aero : {response::AeroModel::quasisteady, response::AeroModel::unsteady}) check_case(name, mu, aero);
+      for (auto aero : {response::AeroModel::quasisteady, response::AeroModel::unsteady})
+        for (auto acc : {trim::TrimAccelerator::reduced, trim::TrimAccelerator::harmonic_balance})
+          check_case(name, mu, aero, acc);
 }

@@ -104,6 +104,7 @@ TrimSolution RotorAnalysis::trim(TrimMethod method, double mu, const trim::FullT
   t.model = r.model_label;
   t.trims_reported = r.trim_model == trim::TrimModel::reported;
   t.accelerator_evaluations = r.accelerator_evaluations;
+  if (!reduced && method != TrimMethod::hover) t.accelerator = r.accelerator;
   t.y = r.y;
   t.continuation = r.continuation;
   t.algorithm = method == TrimMethod::hover && !reduced ? "secant" : reduced ? "powell" : trim::to_string(r.algorithm);

@@ -516,15 +516,39 @@ FullTrimResult full_trim_from(const response::ModelSource& rotor, double mu, con
   }
   Evaluator ev(rotor, mu, o, rep);
 
-  // 1. Accelerator: the reduced model with the lowest lag, flap and torsion modes. Its Powell
-  //    solution starts the iteration and its Jacobian there is the first Broyden matrix. Skipped
-  //    when it would not be smaller than the reported model.
+  // 1. Accelerator. Its solution starts the iteration and its trim Jacobian there is the first
+  //    Broyden matrix. (a) By default the Newton trim with the harmonic-balance sensitivity on the
+  //    same reported model (harmonic-balance responses): the two periodic solvers' trims differ by
+  //    their truncation only (~1e-5 deg), so the Broyden iteration on the quasilinearization's
+  //    residuals starts next to its solution with a near-exact Jacobian. (b) Otherwise, or when (a)
+  //    fails: the reduced model with the lowest lag, flap and torsion modes, by Powell; skipped when
+  //    it would not be smaller than the reported model.
   Eigen::VectorXd x = pack(x0);
   Eigen::MatrixXd J;
   bool have_J = false, J_fresh = false;
+  res.accelerator = "none";
+  if (o.accelerator == TrimAccelerator::harmonic_balance && o.model.aero != response::AeroModel::typical_section &&
+      !hb) {
+    FullTrimOptions oh = o;
+    oh.response.solver = response::PeriodicSolver::harmonic_balance;
+    oh.algorithm = TrimAlgorithm::newton_hb;
+    FullTrimResult rh;
+    rh.mu = mu;
+    rh.trim_model = o.trim_model;
+    rh = newton_hb_trim(rotor, mu, oh, x0, rep, rh);
+    res.accelerator_evaluations = rh.response_evaluations;
+    if (rh.converged) {
+      x = pack(rh.x);
+      res.accelerator = "newton-hb";
+      if (rh.jacobian.rows() == 5 && rh.jacobian.cols() == 5 && rh.jacobian.allFinite()) J = rh.jacobian, have_J = true;
+    }
+    if (o.verbose)
+      std::cerr << fmt::format("  accelerator (newton-hb, {}): {} responses, {}\n", spec_label("reported", rep),
+                               rh.response_evaluations, rh.converged ? "converged" : "failed: " + rh.failure);
+  }
   reduced.modes = modes_with_all_motions(rotor, reduced.elements, o.reduced_modes, x0.theta0);
-  const bool accelerate = reduced.modes > 0 && reduced.elements <= rep.elements && reduced.modes <= rep.modes &&
-                          reduced.harmonics <= rep.harmonics &&
+  const bool accelerate = res.accelerator == "none" && reduced.modes > 0 && reduced.elements <= rep.elements &&
+                          reduced.modes <= rep.modes && reduced.harmonics <= rep.harmonics &&
                           (reduced.elements < rep.elements || reduced.modes < rep.modes || reduced.harmonics < rep.harmonics);
   if (accelerate) {
     Evaluator acc(rotor, mu, o, reduced);
@@ -533,9 +557,10 @@ FullTrimResult full_trim_from(const response::ModelSource& rotor, double mu, con
     if (acc.failure.empty() && acc.residuals(unpack(xa), fa) && fd_jacobian(acc, xa, fa, J) && J.allFinite()) {
       x = xa;
       have_J = true;
+      res.accelerator = "reduced";
     }
     // A failed accelerator only costs time: the reported trim starts from the estimate instead.
-    res.accelerator_evaluations = acc.count;
+    res.accelerator_evaluations += acc.count;
     if (o.verbose)
       std::cerr << fmt::format("  accelerator ({}): {} responses, scaled residual {:.3e}\n",
                                spec_label("reduced", reduced), acc.count, fa.size() == 5 ? fa.norm() : -1.0);

@@ -53,7 +53,8 @@ struct TrimSolution {
   // 5 harmonics", or the reduced or flap-trim model, labelled as not trimming the reported model.
   std::string model;
   bool trims_reported = false;        // the trim equations were converged on the reported model
-  int accelerator_evaluations = 0;    // responses of the reduced accelerator (full trim, reported model)
+  int accelerator_evaluations = 0;    // responses of the accelerator (full quasi-Newton trim)
+  std::string accelerator;            // full quasi-Newton trim: "newton-hb", "reduced" or "none"
   response::FourierSeries y;          // the trim model's response at x (full trim; a warm start)
   std::vector<double> continuation;   // full trim reached by continuation in mu (trim::FullTrimResult)
   // The algorithm that ran (docs/trim.md): "newton-fd" (flap trim), "secant" (hover trim),

@@ -54,6 +54,15 @@ const char* to_string(TrimModel m);
 enum class TrimAlgorithm { automatic, quasi_newton, newton_hb };
 const char* to_string(TrimAlgorithm a);
 
+// The accelerator of the quasi-Newton trim (docs/trim.md, "Trim algorithms"): its solution starts the
+// Broyden iteration on the reported model and its trim Jacobian is the first Broyden matrix.
+//  - reduced (default): Powell on the reduced model of section 3.3.3.3 with the lowest lag, flap and
+//    torsion modes;
+//  - harmonic_balance: the newton_hb trim of the same reported model with harmonic-balance responses
+//    (the reduced accelerator instead when it is not available -- typical-section aerodynamics -- or
+//    does not converge). Not the default: docs/trim.md, "The accelerator", says why.
+enum class TrimAccelerator { reduced, harmonic_balance };
+
 struct FullTrimOptions {
   response::ModelOptions model;  // aerodynamics and loads of the trim model (= the reported model's)
   TrimModel trim_model = TrimModel::reported;
@@ -74,6 +83,7 @@ struct FullTrimOptions {
   // are those of the trim to ~1e-9.
   double inner_tolerance = 1e-9;
   TrimAlgorithm algorithm = TrimAlgorithm::automatic;  // reported-model trim only
+  TrimAccelerator accelerator = TrimAccelerator::reduced;  // quasi_newton only
   // newton_hb: azimuths of the hub loads in the directional differences of the trim Jacobian
   // (rounded up to a multiple of N_b; 0: the reported quadrature). Only the Jacobian: every residual
   // that decides a step or convergence uses the reported quadrature (docs/trim.md).
@@ -94,7 +104,10 @@ struct FullTrimResult {
   std::vector<double> residuals;  // FT1..FT5 / C_W of the trim model at x
   double residual_norm = 0.0;     // of the scaled residuals
   int response_evaluations = 0;   // responses of the trim model (reported or reduced)
-  int accelerator_evaluations = 0;  // responses of the reduced accelerator (reported trim)
+  int accelerator_evaluations = 0;  // responses of the accelerator (quasi-Newton trim)
+  // quasi_newton: the accelerator that started the Broyden iteration: "newton-hb", "reduced" or
+  // "none" (none converged: from the start point with a reported-model Jacobian); else empty.
+  std::string accelerator;
   int jacobian_refreshes = 0;     // finite-difference Jacobians of the reported model (reported trim)
   std::vector<double> residual_history;  // residual norms of the trim model's accepted iterates
   double CT = 0.0, CH = 0.0, CP = 0.0;
