@@ -162,7 +162,8 @@ void BM_Response_Quasilinearization(benchmark::State& s) { solver_scaling(s, res
 
 // One model evaluation: arg 0 a residual only; 1 with the Jacobians and the parameter Jacobians (what a
 // collocation point of the harmonic balance and a full-linearization table point cost); 2 with the
-// Jacobians R_y, R_y*, R_y** only (a B(psi) table point of the quasilinearization and the frozen-H Floquet).
+// Jacobians R_y, R_y*, R_y** only (a B(psi) table point of the quasilinearization and the frozen-H Floquet);
+// 3 the residual and R_y** only (evaluate_acceleration_jacobian: an azimuth of the hub loads).
 void BM_Evaluate(benchmark::State& state) {
   const auto& f = fixture();
   const auto mm = f.rotor.model(8 * kDeg, response::ModelOptions{});
@@ -173,8 +174,12 @@ void BM_Evaluate(benchmark::State& state) {
   response::Evaluation ev;
   response::ParameterJacobians pj;
   const bool jac = state.range(0) != 0, with_pj = state.range(0) == 1;
+  const bool acceleration = state.range(0) == 3;
   for (auto _ : state) {
-    model.evaluate(y, yd, ydd, 0.7, f.ctl(), H, jac, ev, 0.0, with_pj ? &pj : nullptr);
+    if (acceleration)
+      model.evaluate_acceleration_jacobian(y, yd, ydd, 0.7, f.ctl(), H, ev);
+    else
+      model.evaluate(y, yd, ydd, 0.7, f.ctl(), H, jac, ev, 0.0, with_pj ? &pj : nullptr);
     benchmark::DoNotOptimize(ev.R.data());
   }
 }
@@ -271,7 +276,7 @@ BENCHMARK(BM_ResponseFloquet_Analytic_NoTable)->Unit(benchmark::kMillisecond)->M
       ->Unit(benchmark::kMillisecond)
 HHC_SCALING(BM_Response_HarmonicBalance);
 HHC_SCALING(BM_Response_Quasilinearization);
-BENCHMARK(BM_Evaluate)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Evaluate)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvaluateKernelsOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HubLoads)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <complex>
+#include <cstring>
+#include <algorithm>
 
 #include "hhc/constants.hpp"
 #include "hhc/response/hover.hpp"
@@ -365,6 +367,86 @@ TEST(ResponseModel, ProjectedJacobiansMatchCentralDifferencesInEveryBranch) {
           const Eigen::VectorXd d = (ep.R - em.R) / (2 * h);
           ASSERT_GT(d.cwiseAbs().maxCoeff(), 0.0);
           EXPECT_LT((d - pj.R_TS.col(k)).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, d.cwiseAbs().maxCoeff()));
+        }
+      }
+    }
+  }
+}
+
+// BladeModel::evaluate_acceleration_jacobian (the hub loads' path): R, R_y** and the station loads
+// are bitwise those of evaluate(..., jacobians = true, ...), for the three aerodynamic models, odd and
+// even mode counts (the GEMM rows of y** start at another row-panel position for odd m), a
+// one-element one-point model (small products), the H predictor, the 4.29 switch and the axial
+// displacement off. Bitwise, not to a tolerance: the lean mode runs the same operations on the same
+// operands (the accumulation terms of the acceleration columns, the y** rows of W, and the y** rows
+// of the same GEMM, started on a register-block boundary), so any difference is a defect of it.
+TEST(ResponseModel, AccelerationJacobianModeIsBitwiseTheFullOne) {
+  const double th0 = 8 * kDeg;
+  struct Variant {
+    AeroModel aero;
+    int modes, elements, gauss;
+    double h_predictor;
+    ReverseFlow rf;
+    bool axial;
+  };
+  const Variant variants[] = {
+      {AeroModel::quasisteady, 6, 5, 8, 0.0, ReverseFlow::eqn_4_31, true},
+      {AeroModel::unsteady, 6, 5, 8, 0.0, ReverseFlow::eqn_4_31, true},
+      {AeroModel::typical_section, 6, 5, 8, 0.0, ReverseFlow::eqn_4_31, true},
+      {AeroModel::unsteady, 5, 5, 8, 0.7, ReverseFlow::eqn_4_29, true},
+      {AeroModel::quasisteady, 7, 3, 4, 0.0, ReverseFlow::eqn_4_31, false},
+      {AeroModel::typical_section, 3, 2, 8, 0.0, ReverseFlow::eqn_4_31, true},
+      {AeroModel::quasisteady, 2, 1, 1, 0.0, ReverseFlow::eqn_4_31, true},
+      {AeroModel::unsteady, 1, 2, 4, 0.0, ReverseFlow::eqn_4_31, true},
+  };
+  auto s = test_util::setup_from_file(kSoft, th0);
+  auto same = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() &&
+           std::equal(a.data(), a.data() + a.size(), b.data(), [](double x, double z) {
+             return std::memcmp(&x, &z, sizeof x) == 0;
+           });
+  };
+  for (const Variant& v : variants) {
+    ModelOptions mo;
+    mo.aero = v.aero;
+    mo.gauss_per_element = v.gauss;
+    mo.reverse_flow = v.rf;
+    mo.axial_displacement = v.axial;
+    const auto mm = s.rotor->model(th0, mo, v.elements, v.modes);
+    const BladeModel& model = *mm.model;
+    const int m = model.modes(), ns = static_cast<int>(model.stations().size());
+    ASSERT_EQ(m, v.modes);
+    Controls c;
+    c.mu = 0.35, c.theta0 = th0, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
+    const Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(m, 0.03, -0.02), yd = Eigen::VectorXd::LinSpaced(m, -0.02, 0.01),
+                          ydd = Eigen::VectorXd::LinSpaced(m, 0.01, -0.004);
+    std::vector<double> H;
+    if (v.aero == AeroModel::unsteady) {
+      for (int n = 0; n < ns; ++n) H.push_back(0.01 + 0.0005 * n);
+      if (v.h_predictor != 0.0)
+        for (int n = 0; n < ns; ++n) H.push_back(0.02 - 0.0003 * n);  // Q_f of the predictor
+    }
+    if (v.aero == AeroModel::typical_section) H = {0.02, 0.9};
+    for (const double psi : {1.1, 250 * kDeg}) {
+      Evaluation full, lean, lean_after;
+      model.evaluate_acceleration_jacobian(y, yd, ydd, psi, c, H, lean, v.h_predictor);  // before any full one
+      model.evaluate(y, yd, ydd, psi, c, H, true, full, v.h_predictor);
+      model.evaluate_acceleration_jacobian(y, yd, ydd, psi, c, H, lean_after, v.h_predictor);  // workspace reused
+      const std::string what = std::string(to_string(v.aero)) + " m " + std::to_string(m) + " stations " +
+                               std::to_string(ns) + " psi " + std::to_string(psi);
+      ASSERT_GT(full.R_ydd.cwiseAbs().maxCoeff(), 0.0) << what;
+      for (const Evaluation* e : {&lean, &lean_after}) {
+        EXPECT_TRUE(same(e->R, full.R)) << what;
+        EXPECT_TRUE(same(e->R_ydd, full.R_ydd)) << what;
+        EXPECT_EQ(e->R_y.size(), 0) << what;
+        EXPECT_EQ(e->R_yd.size(), 0) << what;
+        ASSERT_EQ(e->stations.size(), full.stations.size());
+        for (std::size_t n = 0; n < full.stations.size(); ++n) {
+          const StationLoads &a = e->stations[n], &b = full.stations[n];
+          EXPECT_EQ(std::memcmp(a.P, b.P, sizeof a.P), 0) << what << " station " << n;
+          EXPECT_EQ(std::memcmp(a.q, b.q, sizeof a.q), 0) << what << " station " << n;
+          EXPECT_EQ(std::memcmp(a.elastic, b.elastic, sizeof a.elastic), 0) << what << " station " << n;
+          EXPECT_EQ(std::memcmp(&a.Q, &b.Q, sizeof a.Q), 0) << what << " station " << n;
         }
       }
     }

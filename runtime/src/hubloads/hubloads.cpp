@@ -86,7 +86,7 @@ std::array<double, 6> blade_root_loads(const response::BladeModel& m, const resp
   // generalized forces then vanish at every azimuth, so the integrated root loads are in exact
   // equilibrium with the modal equations (e.g. no flap moment through a free flap hinge).
   if (eom_stations(m)) {
-    m.evaluate(y, yd, ydd, psi, c, H, true, ev);
+    m.evaluate_acceleration_jacobian(y, yd, ydd, psi, c, H, ev);  // R and R_y** only (bitwise those of the full Jacobians)
     const Eigen::VectorXd ydd_eom = ydd - ev.R_ydd.partialPivLu().solve(ev.R);
     m.evaluate(y, yd, ydd_eom, psi, c, H, false, ev);
   } else {

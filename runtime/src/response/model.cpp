@@ -493,6 +493,19 @@ constexpr int kStructBasis[6] = {B_vxx, B_wxx, B_vx, B_wx, B_phix, B_phi};
 constexpr double kStructSign[6] = {1, 1, 1, 1, 1, 1};
 constexpr int kLoadBasis[7] = {B_Sy, B_v, B_w, B_phi, B_wx, B_vx, -1};
 constexpr double kLoadSign[7] = {1, -1, -1, -1, 1, -1, 0};
+// The locals of the y** chain (kChain[2]): the kernel Jacobian columns evaluate_acceleration_jacobian projects.
+constexpr bool accelerates(int local) {
+  for (int c = 0; c < kBasis; ++c)
+    if (kChain[2][c].local == local) return true;
+  return false;
+}
+constexpr bool kAccelerationLocal[kLocals] = {
+    accelerates(L_v),   accelerates(L_w),    accelerates(L_phi),   accelerates(L_vx),   accelerates(L_wx),
+    accelerates(L_vd),  accelerates(L_wd),   accelerates(L_phid),  accelerates(L_vxd),  accelerates(L_wxd),
+    accelerates(L_vdd), accelerates(L_wdd),  accelerates(L_phidd), accelerates(L_vxdd), accelerates(L_wxdd),
+    accelerates(L_u),   accelerates(L_ud),   accelerates(L_udd),   accelerates(L_vxx),  accelerates(L_wxx),
+    accelerates(L_phix)};
+static_assert(kLocals == 21, "kAccelerationLocal lists every local");
 // Columns of the scalar accumulator: the locals, then the parameters theta_G, theta_G_d, theta_G_dd,
 // H, H_TS, Q_TS.
 constexpr int kThetaCol = kLocals, kHCol = kLocals + 3, kHtsCol = kLocals + 4, kQtsCol = kLocals + 5,
@@ -559,13 +572,30 @@ inline void combine(const double* basis, int m, const double* coef, double* dst)
 void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd,
                           double psi, const Controls& ctl, const std::vector<double>& H, bool jacobians,
                           Evaluation& out, double h_predictor) const {
-  evaluate(y, yd, ydd, psi, ctl, H, jacobians, out, h_predictor, nullptr);
+  evaluate_impl(y, yd, ydd, psi, ctl, H, jacobians ? Jacobians::all : Jacobians::none, out, h_predictor, nullptr);
 }
 
 void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd,
                           double psi, const Controls& ctl, const std::vector<double>& H, bool jacobians,
                           Evaluation& out, double h_predictor, ParameterJacobians* pj) const {
   if (pj && !jacobians) throw std::invalid_argument("BladeModel::evaluate: parameter Jacobians need jacobians = true");
+  evaluate_impl(y, yd, ydd, psi, ctl, H, jacobians ? Jacobians::all : Jacobians::none, out, h_predictor, pj);
+}
+
+void BladeModel::evaluate_acceleration_jacobian(const Eigen::VectorXd& y, const Eigen::VectorXd& yd,
+                                                const Eigen::VectorXd& ydd, double psi, const Controls& ctl,
+                                                const std::vector<double>& H, Evaluation& out,
+                                                double h_predictor) const {
+  evaluate_impl(y, yd, ydd, psi, ctl, H, Jacobians::acceleration, out, h_predictor, nullptr);
+}
+
+// what = all: R, R_y, R_y*, R_y** (and pj when given); acceleration: R and R_y** only, by the same
+// operations (the accumulation terms, the W rows and the GEMM rows of y** are those of `all`).
+void BladeModel::evaluate_impl(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd,
+                               double psi, const Controls& ctl, const std::vector<double>& H, Jacobians what,
+                               Evaluation& out, double h_predictor, ParameterJacobians* pj) const {
+  const bool jacobians = what != Jacobians::none;  // the kernels' Jacobians are needed
+  const bool all = what == Jacobians::all;          // R_y, R_y* (and pj) too
   const int ns_total = static_cast<int>(st_.size());
   if (pj) {
     pj->R_theta.setZero(m_, 3);
@@ -580,11 +610,14 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
   const Bound& kst = *k_struct_;
   const Bound& ka = *k_aero_;
   out.R = Kroot_ * y + C_ * yd;
-  if (jacobians) {
+  if (all) {
     out.R_y = Kroot_;
     out.R_yd = C_;
-    out.R_ydd.setZero(m_, m_);
+  } else if (jacobians) {
+    out.R_y.resize(0, 0);
+    out.R_yd.resize(0, 0);
   }
+  if (jacobians) out.R_ydd.setZero(m_, m_);
   out.stations.resize(st_.size());
   const control::PitchValue root = ctl.root_pitch(psi);
   static thread_local Workspace ws;
@@ -610,7 +643,7 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
     for (int j = 0; j < k.n_jac; ++j) {
       const int loc = k.local_of_col[static_cast<std::size_t>(j)];
       const int th = k.theta_of_col[static_cast<std::size_t>(j)];
-      t[j] = loc >= 0 ? loc : -1;
+      t[j] = loc >= 0 && (all || kAccelerationLocal[loc]) ? loc : -1;
       if (!pj) continue;
       if (th >= 0) t[j] = kThetaCol + th;
       if (j == k.h_col && opt_.aero == AeroModel::unsteady) t[j] = kHCol;
@@ -729,7 +762,7 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
     if (opt_.aerodynamics) accumulate(term_a, n_a, ca.jac.data(), w, acc);
     // W_q (column block n) = b K_q: per basis column c, the local's accumulated column times its factor.
     const Eigen::Index ldw = ws.W.rows();
-    for (int q = 0; q < 3; ++q) {
+    for (int q = all ? 0 : 2; q < 3; ++q) {
       for (int c = 0; c < kBasis; ++c) {
         const ChainEntry& ce = kChain[q][c];
         if (ce.local < 0) continue;
@@ -741,6 +774,7 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
         combine(bn, m_, coef, dst);
       }
     }
+    if (!all) continue;
     // Direct dependence of the tension term on y: d/dy_j (P_x (S y)_k) = P_x S_kj.
     out.R_y += w * sl.P[0] * s.S;
     if (pj) {
@@ -777,6 +811,22 @@ void BladeModel::evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, c
     }
   }
   if (!jacobians) return;
+  if (!all) {
+    // R_y** alone: the rows of the y** block of the GEMM below. A row's arithmetic in Eigen's GEMM
+    // depends on the depth and on the register-block path its position in the row panel takes, so the
+    // product starts at a multiple of the kernel's row block mr (the same paths as in the full
+    // product; with rows, columns and depth large enough for the blocked GEMM in both). Otherwise
+    // the full product.
+    constexpr int mr = Eigen::internal::gebp_traits<double, double>::mr;
+    const Eigen::Index r0 = (2 * m_ / mr) * mr, nr = 3 * m_ - r0, depth = ws.basis.cols();
+    if (m_ >= 2 && nr >= 2 && nr + m_ + depth >= EIGEN_GEMM_TO_COEFFBASED_THRESHOLD &&
+        4 * m_ + depth >= EIGEN_GEMM_TO_COEFFBASED_THRESHOLD)
+      ws.RR.middleRows(r0, nr).noalias() = ws.W.middleRows(r0, nr) * ws.basis.transpose();
+    else
+      ws.RR.noalias() = ws.W * ws.basis.transpose();
+    out.R_ydd += ws.RR.bottomRows(m_);
+    return;
+  }
   // The sum over the stations, all three quantities at once: one GEMM (3m x kBasis ns) (kBasis ns x m).
   ws.RR.noalias() = ws.W * ws.basis.transpose();
   out.R_y += ws.RR.topRows(m_);

@@ -166,8 +166,20 @@ class BladeModel {
   void evaluate(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd, double psi,
                 const Controls& c, const std::vector<double>& H, bool jacobians, Evaluation& out,
                 double h_predictor, ParameterJacobians* pj) const;
+  // The residual and only its acceleration Jacobian R_y** (what the hub loads need: R is linear in
+  // y**, so y**_eom = y** - R_y**^-1 R), without R_y, R_y* and the parameter Jacobians: only the
+  // kernel Jacobian columns of the acceleration inputs are projected through the shape functions.
+  // The same arithmetic as evaluate(..., jacobians = true, ...): out.R, out.R_ydd and out.stations are
+  // bitwise those of that overload (tests/test_response.cpp); out.R_y and out.R_yd are emptied.
+  void evaluate_acceleration_jacobian(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd,
+                                      double psi, const Controls& c, const std::vector<double>& H, Evaluation& out,
+                                      double h_predictor = 0.0) const;
 
  private:
+  enum class Jacobians { none, all, acceleration };
+  void evaluate_impl(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd, double psi,
+                     const Controls& c, const std::vector<double>& H, Jacobians what, Evaluation& out,
+                     double h_predictor, ParameterJacobians* pj) const;
   ModelOptions opt_;
   int m_ = 0;
   double Gamma_ = 0, Ib_ = 0, bR_ = 0, Rbar_ = 0, e1_ = 0, beta_p_ = 0, CD0_a_ = 0;
