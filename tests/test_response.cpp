@@ -374,13 +374,14 @@ TEST(ResponseModel, ProjectedJacobiansMatchCentralDifferencesInEveryBranch) {
 }
 
 // BladeModel::evaluate_acceleration_jacobian (the hub loads' path): R, R_y** and the station loads
-// are bitwise those of evaluate(..., jacobians = true, ...), for the three aerodynamic models, odd and
+// are bitwise those of evaluate(..., jacobians = true, ...), and evaluate_downwash's Q that of the
+// residual evaluation, for the three aerodynamic models, odd and
 // even mode counts (the GEMM rows of y** start at another row-panel position for odd m), a
 // one-element one-point model (small products), the H predictor, the 4.29 switch and the axial
 // displacement off. Bitwise, not to a tolerance: the lean mode runs the same operations on the same
 // operands (the accumulation terms of the acceleration columns, the y** rows of W, and the y** rows
 // of the same GEMM, started on a register-block boundary), so any difference is a defect of it.
-TEST(ResponseModel, AccelerationJacobianModeIsBitwiseTheFullOne) {
+TEST(ResponseModel, AccelerationJacobianAndDownwashModesAreBitwiseTheFullOnes) {
   const double th0 = 8 * kDeg;
   struct Variant {
     AeroModel aero;
@@ -449,6 +450,19 @@ TEST(ResponseModel, AccelerationJacobianModeIsBitwiseTheFullOne) {
           EXPECT_EQ(std::memcmp(&a.Q, &b.Q, sizeof a.Q), 0) << what << " station " << n;
         }
       }
+      // evaluate_downwash (hub_station_h): the Q of the residual evaluation, bitwise, and nothing else.
+      Evaluation res, dw;
+      model.evaluate(y, yd, ydd, psi, c, H, false, res, v.h_predictor);
+      model.evaluate_downwash(y, yd, ydd, psi, c, H, dw, v.h_predictor);
+      EXPECT_EQ(dw.R.size(), 0) << what;
+      ASSERT_EQ(dw.stations.size(), res.stations.size());
+      double max_q = 0.0;
+      for (std::size_t n = 0; n < res.stations.size(); ++n) {
+        EXPECT_EQ(std::memcmp(&dw.stations[n].Q, &res.stations[n].Q, sizeof(double)), 0) << what << " station " << n;
+        EXPECT_EQ(dw.stations[n].P[2], 0.0) << what;
+        max_q = std::max(max_q, std::fabs(res.stations[n].Q));
+      }
+      EXPECT_GT(max_q, 0.0) << what;
     }
   }
 }

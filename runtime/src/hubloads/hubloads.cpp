@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "hhc/constants.hpp"
 #include "hhc/response/unsteady.hpp"
@@ -10,25 +11,35 @@ namespace hhc::hubloads {
 
 namespace {
 
-std::vector<double> station_values(const response::FourierSeries& s, double psi) {
-  if (s.rows() == 0) return {};
-  Eigen::VectorXd v;
-  s.eval(psi, &v, nullptr, nullptr);
-  return std::vector<double>(v.data(), v.data() + v.size());
-}
+// cos(n psi_j), sin(n psi_j) of the N samples psi_j = 2 pi j / N, n = 1..nh (row j, column n - 1):
+// the same values analyze() computed per history before, now once for the twelve histories.
+struct TrigTable {
+  int N = 0, nh = 0;
+  std::vector<double> c, s;
+  TrigTable(int N_, int nh_) : N(N_), nh(nh_), c(static_cast<std::size_t>(N_) * nh_), s(c.size()) {
+    for (int j = 0; j < N; ++j) {
+      const double psi = 2 * kPi * j / N;
+      for (int n = 1; n <= nh; ++n) {
+        c[static_cast<std::size_t>(j * nh + n - 1)] = std::cos(n * psi);
+        s[static_cast<std::size_t>(j * nh + n - 1)] = std::sin(n * psi);
+      }
+    }
+  }
+};
 
-Harmonics analyze(const std::vector<double>& f, int nh, int nb) {
-  const int N = static_cast<int>(f.size());
+Harmonics analyze(const std::vector<double>& f, int nb, const TrigTable& t) {
+  const int N = static_cast<int>(f.size()), nh = t.nh;
+  if (N != t.N) throw std::logic_error("hubloads::analyze: history and table sizes differ");
   Harmonics h;
   h.cos.assign(static_cast<std::size_t>(nh), 0.0);
   h.sin.assign(static_cast<std::size_t>(nh), 0.0);
   // Trapezoidal rule over the period (5.56), exact for the band-limited samples.
   for (int j = 0; j < N; ++j) {
-    const double psi = 2 * kPi * j / N;
     h.mean += f[static_cast<std::size_t>(j)] / N;
     for (int n = 1; n <= nh; ++n) {
-      h.cos[static_cast<std::size_t>(n - 1)] += 2.0 * f[static_cast<std::size_t>(j)] * std::cos(n * psi) / N;
-      h.sin[static_cast<std::size_t>(n - 1)] += 2.0 * f[static_cast<std::size_t>(j)] * std::sin(n * psi) / N;
+      const std::size_t jn = static_cast<std::size_t>(j * nh + n - 1);
+      h.cos[static_cast<std::size_t>(n - 1)] += 2.0 * f[static_cast<std::size_t>(j)] * t.c[jn] / N;
+      h.sin[static_cast<std::size_t>(n - 1)] += 2.0 * f[static_cast<std::size_t>(j)] * t.s[jn] / N;
     }
   }
   if (nb >= 1 && nb <= nh) {
@@ -57,7 +68,7 @@ response::FourierSeries hub_station_h(const response::BladeModel& m, const respo
   for (int j = 0; j < N; ++j) {
     const double psi = 2 * kPi * j / N;
     r.y.eval(psi, &y, &yd, &ydd);
-    m.evaluate(y, yd, ydd, psi, c, {}, false, ev);
+    m.evaluate_downwash(y, yd, ydd, psi, c, {}, ev);  // Q only: bitwise that of the residual evaluation
     for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
   }
   Eigen::VectorXd k(ns);
@@ -73,24 +84,44 @@ static std::array<double, 6> about_offset(std::array<double, 6> L, double e1) {
   return L;
 }
 
-std::array<double, 6> blade_root_loads(const response::BladeModel& m, const response::Controls& c,
-                                       const response::ResponseResult& r, const response::FourierSeries& Hhub,
-                                       double psi, bool about_root_offset) {
-  Eigen::VectorXd y, yd, ydd;
-  r.y.eval(psi, &y, &yd, &ydd);
-  const bool ts = m.options().aero == response::AeroModel::typical_section;
-  const std::vector<double> H = ts ? station_values(r.H_TS, psi) : station_values(Hhub, psi);
+namespace {
+
+// What one azimuth of the root loads needs, reused over the azimuths of compute_hub_loads (no
+// allocation per azimuth once sized; the arithmetic is that of a fresh one).
+struct RootScratch {
+  Eigen::VectorXd y, yd, ydd, ydd_eom, h;
+  std::vector<double> H;
   response::Evaluation ev;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+};
+
+void station_values(const response::FourierSeries& s, double psi, Eigen::VectorXd& v, std::vector<double>& out) {
+  if (s.rows() == 0) {
+    out.clear();
+    return;
+  }
+  s.eval(psi, &v, nullptr, nullptr);
+  out.assign(v.data(), v.data() + v.size());
+}
+
+std::array<double, 6> root_loads(const response::BladeModel& m, const response::Controls& c,
+                                 const response::ResponseResult& r, const response::FourierSeries& Hhub, double psi,
+                                 bool about_root_offset, RootScratch& w) {
+  r.y.eval(psi, &w.y, &w.yd, &w.ydd);
+  const bool ts = m.options().aero == response::AeroModel::typical_section;
+  station_values(ts ? r.H_TS : Hhub, psi, w.h, w.H);
+  response::Evaluation& ev = w.ev;
   // The acceleration consistent with the equations of motion of this model: R is linear in y**, so
   // y** = y**_F - R_y**^-1 R(y, y*, y**_F) exactly (y**_F from the Fourier series). The projected
   // generalized forces then vanish at every azimuth, so the integrated root loads are in exact
   // equilibrium with the modal equations (e.g. no flap moment through a free flap hinge).
   if (eom_stations(m)) {
-    m.evaluate_acceleration_jacobian(y, yd, ydd, psi, c, H, ev);  // R and R_y** only (bitwise those of the full Jacobians)
-    const Eigen::VectorXd ydd_eom = ydd - ev.R_ydd.partialPivLu().solve(ev.R);
-    m.evaluate(y, yd, ydd_eom, psi, c, H, false, ev);
+    m.evaluate_acceleration_jacobian(w.y, w.yd, w.ydd, psi, c, w.H, ev);  // R and R_y** only (bitwise those of the full Jacobians)
+    w.lu.compute(ev.R_ydd);
+    w.ydd_eom = w.ydd - w.lu.solve(ev.R);
+    m.evaluate(w.y, w.yd, w.ydd_eom, psi, c, w.H, false, ev);
   } else {
-    m.evaluate(y, yd, ydd, psi, c, H, false, ev);  // another quadrature: its residual is not zero
+    m.evaluate(w.y, w.yd, w.ydd, psi, c, w.H, false, ev);  // another quadrature: its residual is not zero
   }
   const auto& st = m.stations();
   const double cb = std::cos(m.beta_p()), sb = std::sin(m.beta_p()), e1 = m.e1();
@@ -114,6 +145,15 @@ std::array<double, 6> blade_root_loads(const response::BladeModel& m, const resp
   return about_root_offset ? about_offset(out, e1) : out;
 }
 
+}  // namespace
+
+std::array<double, 6> blade_root_loads(const response::BladeModel& m, const response::Controls& c,
+                                       const response::ResponseResult& r, const response::FourierSeries& Hhub,
+                                       double psi, bool about_root_offset) {
+  RootScratch w;
+  return root_loads(m, c, r, Hhub, psi, about_root_offset, w);
+}
+
 HubLoads compute_hub_loads(const Case& c, const response::BladeModel& m, const response::Controls& ctl,
                            const response::ResponseResult& r, const HubLoadOptions& o) {
   const int nb = c.rotor.blades;
@@ -122,9 +162,10 @@ HubLoads compute_hub_loads(const Case& c, const response::BladeModel& m, const r
   const response::FourierSeries Hhub = hub_station_h(m, ctl, r);
   // One blade's root loads about the center of rotation and about the root offset, rotating frame.
   std::vector<std::array<double, 6>> B(static_cast<std::size_t>(N)), Broot(static_cast<std::size_t>(N));
+  RootScratch w;
   for (int j = 0; j < N; ++j) {
     const double psi = 2 * kPi * j / N;
-    B[static_cast<std::size_t>(j)] = blade_root_loads(m, ctl, r, Hhub, psi, false);
+    B[static_cast<std::size_t>(j)] = root_loads(m, ctl, r, Hhub, psi, false, w);
     Broot[static_cast<std::size_t>(j)] = about_offset(B[static_cast<std::size_t>(j)], m.e1());
   }
   // 5.46-5.53 per blade, 5.54: sum over the blades at psi_i = psi + 2 pi (i - 1) / N_b.
@@ -146,13 +187,14 @@ HubLoads compute_hub_loads(const Case& c, const response::BladeModel& m, const r
   HubLoads out;
   out.blades = nb;
   const double Ib = m.Ib();
+  const TrigTable trig(N, std::max(o.harmonics, 0));
   for (int i = 0; i < 6; ++i) {
     std::vector<double> f = hub[static_cast<std::size_t>(i)];
     for (auto& x : f) x /= Ib;  // 5.59
-    out.hub[static_cast<std::size_t>(i)] = analyze(f, o.harmonics, nb);
+    out.hub[static_cast<std::size_t>(i)] = analyze(f, nb, trig);
     std::vector<double> g(static_cast<std::size_t>(N));
     for (int j = 0; j < N; ++j) g[static_cast<std::size_t>(j)] = Broot[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] / Ib;
-    out.root[static_cast<std::size_t>(i)] = analyze(g, o.harmonics, nb);
+    out.root[static_cast<std::size_t>(i)] = analyze(g, nb, trig);
     out.hub_history[static_cast<std::size_t>(i)] = std::move(f);
     out.root_history[static_cast<std::size_t>(i)] = std::move(g);
   }

@@ -589,13 +589,20 @@ void BladeModel::evaluate_acceleration_jacobian(const Eigen::VectorXd& y, const 
   evaluate_impl(y, yd, ydd, psi, ctl, H, Jacobians::acceleration, out, h_predictor, nullptr);
 }
 
+void BladeModel::evaluate_downwash(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd,
+                                   double psi, const Controls& ctl, const std::vector<double>& H, Evaluation& out,
+                                   double h_predictor) const {
+  evaluate_impl(y, yd, ydd, psi, ctl, H, Jacobians::downwash, out, h_predictor, nullptr);
+}
+
 // what = all: R, R_y, R_y*, R_y** (and pj when given); acceleration: R and R_y** only, by the same
 // operations (the accumulation terms, the W rows and the GEMM rows of y** are those of `all`).
 void BladeModel::evaluate_impl(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd,
                                double psi, const Controls& ctl, const std::vector<double>& H, Jacobians what,
                                Evaluation& out, double h_predictor, ParameterJacobians* pj) const {
-  const bool jacobians = what != Jacobians::none;  // the kernels' Jacobians are needed
-  const bool all = what == Jacobians::all;          // R_y, R_y* (and pj) too
+  const bool downwash = what == Jacobians::downwash;  // Q alone: no inertia, structural loads, residual
+  const bool jacobians = what == Jacobians::all || what == Jacobians::acceleration;  // the kernels' Jacobians
+  const bool all = what == Jacobians::all;                                            // R_y, R_y* (and pj) too
   const int ns_total = static_cast<int>(st_.size());
   if (pj) {
     pj->R_theta.setZero(m_, 3);
@@ -609,7 +616,14 @@ void BladeModel::evaluate_impl(const Eigen::VectorXd& y, const Eigen::VectorXd& 
   const Bound& ki = *k_inertia_;
   const Bound& kst = *k_struct_;
   const Bound& ka = *k_aero_;
-  out.R = Kroot_ * y + C_ * yd;
+  if (downwash) {
+    out.R.resize(0);
+    out.R_y.resize(0, 0);
+    out.R_yd.resize(0, 0);
+    out.R_ydd.resize(0, 0);
+  } else {
+    out.R = Kroot_ * y + C_ * yd;
+  }
   if (all) {
     out.R_y = Kroot_;
     out.R_yd = C_;
@@ -696,8 +710,10 @@ void BladeModel::evaluate_impl(const Eigen::VectorXd& y, const Eigen::VectorXd& 
     at(S::m) = s.m, at(S::x_I) = s.x_I, at(S::I_m2) = s.I_m2, at(S::I_m3) = s.I_m3;
     at(S::EI_lag) = s.EI_lag, at(S::EI_flap) = s.EI_flap, at(S::GJ) = s.GJ;
 
-    call(ki, sv, jacobians, ci);
-    call(kst, sv, jacobians, cs);
+    if (!downwash) {
+      call(ki, sv, jacobians, ci);
+      call(kst, sv, jacobians, cs);
+    }
     double Pa[7] = {0, 0, 0, 0, 0, 0, 0};
     if (opt_.aerodynamics) {
       if (opt_.reverse_flow == ReverseFlow::eqn_4_29) {
@@ -726,9 +742,14 @@ void BladeModel::evaluate_impl(const Eigen::VectorXd& y, const Eigen::VectorXd& 
         }
       }
     }
+    StationLoads& sl = out.stations[n];
+    if (downwash) {
+      sl = StationLoads{};
+      sl.Q = Pa[AeroOut::Q];
+      continue;
+    }
     const double* Pi = ci.out.data();
     const double* Ps = cs.out.data();
-    StationLoads& sl = out.stations[n];
     for (int i = 0; i < 3; ++i) {
       sl.P[i] = Pi[i] + G_ * Pa[i];
       sl.q[i] = Pi[3 + i] + gq * Pa[3 + i];

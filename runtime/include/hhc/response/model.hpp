@@ -174,9 +174,16 @@ class BladeModel {
   void evaluate_acceleration_jacobian(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd,
                                       double psi, const Controls& c, const std::vector<double>& H, Evaluation& out,
                                       double h_predictor = 0.0) const;
+  // The 3/4-chord downwash alone (what the hub model's H needs): out.stations[n].Q bitwise that of
+  // evaluate(..., jacobians = false, ...) with the same arguments, from the aerodynamic kernel only
+  // (no inertia or structural loads, no residual); the other station fields are zero, out.R and the
+  // Jacobians emptied.
+  void evaluate_downwash(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd, double psi,
+                         const Controls& c, const std::vector<double>& H, Evaluation& out,
+                         double h_predictor = 0.0) const;
 
  private:
-  enum class Jacobians { none, all, acceleration };
+  enum class Jacobians { none, all, acceleration, downwash };  // downwash: none, and only StationLoads::Q
   void evaluate_impl(const Eigen::VectorXd& y, const Eigen::VectorXd& yd, const Eigen::VectorXd& ydd, double psi,
                      const Controls& c, const std::vector<double>& H, Jacobians what, Evaluation& out,
                      double h_predictor, ParameterJacobians* pj) const;
