@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
+#include "hhc/response/unsteady.hpp"
 #include "response_test_util.hpp"
 
 using namespace hhc;
@@ -171,4 +173,158 @@ TEST(HubLoads, HoverThrustMatchesBladeElementTheory) {
   std::cout << "[measured] hover C_T " << hl.CT << " vs blade-element " << CT_bet << "\n";
   // Remaining difference: the small elastic deformation of the stiff blade (measured ~1e-4).
   EXPECT_NEAR(hl.CT / CT_bet, 1.0, 1e-3);
+}
+
+namespace {
+
+// The hub loads as compute_hub_loads computed them before the lean path (commit 816ca9f): H of the
+// hub stations from full residual evaluations, y**_eom from evaluate(..., jacobians = true, ...), one
+// cos/sin per sample and harmonic in the analysis. The reference of the test below.
+hubloads::Harmonics reference_analyze(const std::vector<double>& f, int nh, int nb) {
+  const int N = static_cast<int>(f.size());
+  hubloads::Harmonics h;
+  h.cos.assign(static_cast<std::size_t>(nh), 0.0);
+  h.sin.assign(static_cast<std::size_t>(nh), 0.0);
+  for (int j = 0; j < N; ++j) {
+    const double psi = 2 * kPi * j / N;
+    h.mean += f[static_cast<std::size_t>(j)] / N;
+    for (int n = 1; n <= nh; ++n) {
+      h.cos[static_cast<std::size_t>(n - 1)] += 2.0 * f[static_cast<std::size_t>(j)] * std::cos(n * psi) / N;
+      h.sin[static_cast<std::size_t>(n - 1)] += 2.0 * f[static_cast<std::size_t>(j)] * std::sin(n * psi) / N;
+    }
+  }
+  h.nb_cos = h.cos[static_cast<std::size_t>(nb - 1)];
+  h.nb_sin = h.sin[static_cast<std::size_t>(nb - 1)];
+  return h;
+}
+
+FourierSeries reference_station_h(const BladeModel& m, const Controls& c, const ResponseResult& r) {
+  if (m.options().aero != AeroModel::unsteady) return {};
+  const int nh = r.y.harmonics(), N = std::max(48, 4 * nh + 4);
+  const int ns = static_cast<int>(m.stations().size());
+  Eigen::MatrixXd samples(ns, N);
+  Evaluation ev;
+  Eigen::VectorXd y, yd, ydd;
+  for (int j = 0; j < N; ++j) {
+    const double psi = 2 * kPi * j / N;
+    r.y.eval(psi, &y, &yd, &ydd);
+    m.evaluate(y, yd, ydd, psi, c, {}, false, ev);
+    for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
+  }
+  Eigen::VectorXd k(ns);
+  for (int s = 0; s < ns; ++s) k(s) = (m.stations()[static_cast<std::size_t>(s)].x0 + m.e1()) / m.bR();
+  return h_from_q(fourier_fit(samples, nh), k);
+}
+
+// Root loads about the center of rotation, as blade_root_loads computed them with the full Jacobians.
+std::array<double, 6> reference_root_loads(const BladeModel& m, const Controls& c, const ResponseResult& r,
+                                           const FourierSeries& Hhub, double psi) {
+  Eigen::VectorXd y, yd, ydd, hv;
+  r.y.eval(psi, &y, &yd, &ydd);
+  const FourierSeries& hs = m.options().aero == AeroModel::typical_section ? r.H_TS : Hhub;
+  std::vector<double> H;
+  if (hs.rows() > 0) {
+    hs.eval(psi, &hv, nullptr, nullptr);
+    H.assign(hv.data(), hv.data() + hv.size());
+  }
+  Evaluation ev;
+  m.evaluate(y, yd, ydd, psi, c, H, true, ev);
+  const Eigen::VectorXd ydd_eom = ydd - ev.R_ydd.partialPivLu().solve(ev.R);
+  m.evaluate(y, yd, ydd_eom, psi, c, H, false, ev);
+  const auto& st = m.stations();
+  const double cb = std::cos(m.beta_p()), sb = std::sin(m.beta_p()), e1 = m.e1();
+  std::array<double, 6> out{};
+  for (std::size_t n = 0; n < st.size(); ++n) {
+    const auto& sl = ev.stations[n];
+    const double x0 = st[n].x0, wgt = st[n].weight;
+    const double PR[3] = {sl.P[0] * cb - sl.P[2] * sb, sl.P[1], sl.P[0] * sb + sl.P[2] * cb};
+    const double qR1[3] = {sl.q[0] * cb - sl.q[2] * sb, sl.q[1], sl.q[0] * sb + sl.q[2] * cb};
+    const double Rc[3] = {e1 + x0 * cb - sl.w * sb, sl.v, x0 * sb + sl.w * cb};
+    const double qR[3] = {Rc[1] * PR[2] - Rc[2] * PR[1] + qR1[0], Rc[2] * PR[0] - Rc[0] * PR[2] + qR1[1],
+                          Rc[0] * PR[1] - Rc[1] * PR[0] + qR1[2]};
+    for (int i = 0; i < 3; ++i) {
+      out[static_cast<std::size_t>(i)] += wgt * PR[i];
+      out[static_cast<std::size_t>(3 + i)] += wgt * qR[i];
+    }
+  }
+  return out;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+// compute_hub_loads (acceleration-Jacobian path, downwash-only H samples, one trig table) against the
+// previous full-Jacobian computation above, bitwise: the sampled root and hub histories and every
+// harmonic, for the unsteady (H of the hub stations), quasisteady and typical-section models of the
+// soft-in-plane rotor at mu 0.3 (the same operations on the same operands, so equal bits, not a tolerance).
+TEST(HubLoads, LeanPathIsBitwiseTheFullJacobianPath) {
+  const std::string soft = std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml";
+  const double th0 = 8 * kDeg;
+  auto s = test_util::setup_from_file(soft, th0);
+  for (const AeroModel aero : {AeroModel::unsteady, AeroModel::quasisteady, AeroModel::typical_section}) {
+    ModelOptions mo;
+    mo.aero = aero;
+    const auto mm = s.model(mo);
+    const BladeModel& m = *mm.model;
+    Controls c;
+    c.mu = 0.3, c.theta0 = th0, c.theta1s = -5 * kDeg, c.theta1c = 1.5 * kDeg, c.lambda = 0.02;
+    ResponseOptions ro;
+    const ResponseResult r = solve_periodic(m, c, ro, s.labels, nullptr, mode_weights(s.modes));
+    ASSERT_TRUE(r.converged) << to_string(aero);
+    const hubloads::HubLoads hl = hubloads::compute_hub_loads(s.c, m, c, r);
+    const int nb = s.c.rotor.blades, N = static_cast<int>(hl.psi.size());
+    ASSERT_EQ(N % nb, 0);
+    const FourierSeries Hhub = reference_station_h(m, c, r);
+    const FourierSeries Hlean = hubloads::hub_station_h(m, c, r);
+    ASSERT_EQ(Hhub.c.size(), Hlean.c.size());
+    for (Eigen::Index i = 0; i < Hhub.c.size(); ++i) EXPECT_TRUE(same_bits(Hhub.c.data()[i], Hlean.c.data()[i]));
+    std::vector<std::array<double, 6>> B(static_cast<std::size_t>(N));
+    for (int j = 0; j < N; ++j) B[static_cast<std::size_t>(j)] = reference_root_loads(m, c, r, Hhub, 2 * kPi * j / N);
+    std::array<std::vector<double>, 6> hub, root;
+    for (int i = 0; i < 6; ++i) hub[static_cast<std::size_t>(i)].assign(static_cast<std::size_t>(N), 0.0);
+    for (int j = 0; j < N; ++j)
+      for (int b = 0; b < nb; ++b) {
+        const int k = (j + b * N / nb) % N;
+        const double psi = 2 * kPi * k / N, sn = std::sin(psi), co = std::cos(psi);
+        const auto& L = B[static_cast<std::size_t>(k)];
+        const std::size_t u = static_cast<std::size_t>(j);
+        hub[0][u] += L[2];
+        hub[1][u] += L[0] * sn + L[1] * co;
+        hub[2][u] += L[0] * co - L[1] * sn;
+        hub[3][u] += L[3] * sn + L[4] * co;
+        hub[4][u] += L[3] * co - L[4] * sn;
+        hub[5][u] += L[5];
+      }
+    int compared = 0;
+    for (int i = 0; i < 6; ++i) {
+      const std::size_t ii = static_cast<std::size_t>(i);
+      for (int j = 0; j < N; ++j) {
+        std::array<double, 6> Lr = B[static_cast<std::size_t>(j)];
+        Lr[4] += m.e1() * Lr[2];
+        Lr[5] -= m.e1() * Lr[1];
+        root[ii].push_back(Lr[ii] / m.Ib());
+        hub[ii][static_cast<std::size_t>(j)] /= m.Ib();
+      }
+      ASSERT_EQ(hl.hub_history[ii].size(), hub[ii].size());
+      for (int j = 0; j < N; ++j) {
+        const std::size_t u = static_cast<std::size_t>(j);
+        EXPECT_TRUE(same_bits(hl.hub_history[ii][u], hub[ii][u])) << to_string(aero) << " " << hubloads::hub_name(i) << " " << j;
+        EXPECT_TRUE(same_bits(hl.root_history[ii][u], root[ii][u])) << to_string(aero) << " " << hubloads::root_name(i) << " " << j;
+        compared += 2;
+      }
+      const hubloads::Harmonics* got[2] = {&hl.hub[ii], &hl.root[ii]};
+      const hubloads::Harmonics want[2] = {reference_analyze(hub[ii], 5, nb), reference_analyze(root[ii], 5, nb)};
+      for (int w = 0; w < 2; ++w) {
+        EXPECT_TRUE(same_bits(got[w]->mean, want[w].mean)) << to_string(aero) << " " << i;
+        EXPECT_TRUE(same_bits(got[w]->nb_cos, want[w].nb_cos) && same_bits(got[w]->nb_sin, want[w].nb_sin)) << i;
+        for (int n = 0; n < 5; ++n)
+          EXPECT_TRUE(same_bits(got[w]->cos[static_cast<std::size_t>(n)], want[w].cos[static_cast<std::size_t>(n)]) &&
+                      same_bits(got[w]->sin[static_cast<std::size_t>(n)], want[w].sin[static_cast<std::size_t>(n)]))
+              << to_string(aero) << " load " << i << " harmonic " << n + 1;
+      }
+    }
+    EXPECT_EQ(compared, 12 * N);
+    EXPECT_GT(std::fabs(hl.hub[0].mean), 0.0) << to_string(aero);
+  }
 }
