@@ -86,8 +86,8 @@ void BM_ResponseFloquet_Full_Integrator(benchmark::State& s) {
   response_floquet(s, response::JacobianMode::analytic, 65, response::Linearization::full, 8,
                    static_cast<response::ResponseOptions::AugmentedIntegrator>(s.range(0)));
 }
-// Arg 0: the structured (Lawson) integrator, the default; 1: CVODE Adams, the reference.
-BENCHMARK(BM_ResponseFloquet_Full_Integrator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+// Arg 0: the structured Lawson RK4 integrator; 1: CVODE Adams, the reference; 2: Lawson-DOP853.
+BENCHMARK(BM_ResponseFloquet_Full_Integrator)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 // Growth with stations: 5 elements x {4, 8, 12} Gauss points = 20, 40, 60 stations (52, 92, 132 states).
 void BM_ResponseFloquet_Full_GaussPerElement(benchmark::State& s) {
   response_floquet(s, response::JacobianMode::analytic, 65, response::Linearization::full, static_cast<int>(s.range(0)));

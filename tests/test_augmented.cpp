@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <iostream>
 #include <set>
 
@@ -231,12 +232,12 @@ TEST(Augmented, FloquetHoverLimit) {
   EXPECT_GT(resolved, 40);
 }
 
-// The structured integrator of the full linearization's transition matrix (Lawson RK4 with the
-// constant blocks exact, Richardson-controlled at augmented_tolerance 1e-7) against CVODE Adams at
-// relative tolerance 1e-11 (the reference, ~1e-10 on the transition matrix over one period), in
-// forward flight: issue 15 item 3 asks 1e-7 per rev on the exponents. Structural exponents are
-// matched to the nearest reference exponent in the complex plane; resolved aerodynamic exponents
-// too (those with |multiplier| well above both integrations' resolution).
+// The structured integrators of the full linearization's transition matrix (Lawson RK4, `structured`,
+// and Lawson-DOP853, `lawson8`, with the constant blocks exact, error-controlled at augmented_tolerance
+// 1e-7) against CVODE Adams at relative tolerance 1e-11 (the reference, ~1e-10 on the transition matrix
+// over one period), in forward flight: issue 15 item 3 asks 1e-7 per rev on the exponents. Structural
+// exponents are matched to the nearest reference exponent in the complex plane; resolved aerodynamic
+// exponents too (those with |multiplier| well above both integrations' resolution).
 TEST(Augmented, StructuredFloquetMatchesTightCvode) {
   for (const auto& [file, mu] : {std::pair<std::string, double>{kSoft, 0.3},
                                  {std::string(HHC_SOURCE_DIR) + "/cases/hingeless_offset5.toml", 0.3}}) {
@@ -250,30 +251,91 @@ TEST(Augmented, StructuredFloquetMatchesTightCvode) {
     ro.floquet = false;
     const auto p = solve_periodic(model, c, ro, s.labels);
     ASSERT_TRUE(p.converged);
-    AugmentedFloquet fast, ref;
-    ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, ro, next_rtol(p, ro), s.labels, fast)) << fast.failure;
-    EXPECT_LE(fast.error_estimate, ro.augmented_tolerance);
+    AugmentedFloquet ref;
     ResponseOptions rc = ro;
     rc.augmented_integrator = ResponseOptions::AugmentedIntegrator::cvode;
     rc.rtol_min = 1e-11;
     ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rc, 1e-11, s.labels, ref)) << ref.failure;
-    ASSERT_EQ(fast.structural.size(), ref.structural.size());
-    const double worst = worst_nearest(ref.structural, fast.structural);
-    EXPECT_LT(worst, 1e-7) << "structural exponents, structured vs CVODE";
-    int compared = 0;
-    double worst_aero = 0.0;
-    for (const auto& g : fast.aerodynamic) {
-      if (!g.resolved || g.multiplier_abs < 1e-2) continue;
-      ++compared;
-      double best = 1e9;
-      for (const auto& e : ref.aerodynamic) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
-      worst_aero = std::max(worst_aero, best);
-      EXPECT_LT(best, 1e-6) << "aerodynamic exponent " << g.real << " station " << g.station;
+    for (const auto integ : {ResponseOptions::AugmentedIntegrator::structured, ResponseOptions::AugmentedIntegrator::lawson8}) {
+      const char* name = integ == ResponseOptions::AugmentedIntegrator::lawson8 ? "lawson8" : "structured";
+      SCOPED_TRACE(name);
+      ResponseOptions ri = ro;
+      ri.augmented_integrator = integ;
+      AugmentedFloquet fast;
+      ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, ri, next_rtol(p, ri), s.labels, fast)) << fast.failure;
+      EXPECT_LE(fast.error_estimate, ri.augmented_tolerance);
+      ASSERT_EQ(fast.structural.size(), ref.structural.size());
+      const double worst = worst_nearest(ref.structural, fast.structural);
+      EXPECT_LT(worst, 1e-7) << "structural exponents, " << name << " vs CVODE";
+      int compared = 0;
+      double worst_aero = 0.0;
+      for (const auto& g : fast.aerodynamic) {
+        if (!g.resolved || g.multiplier_abs < 1e-2) continue;
+        ++compared;
+        double best = 1e9;
+        for (const auto& e : ref.aerodynamic) best = std::min(best, std::hypot(g.real - e.real, g.imag - e.imag));
+        worst_aero = std::max(worst_aero, best);
+        EXPECT_LT(best, 1e-6) << "aerodynamic exponent " << g.real << " station " << g.station;
+      }
+      EXPECT_GT(compared, 10);
+      std::cout << "  " << name << " vs CVODE 1e-11: structural " << worst << ", aerodynamic (" << compared << ") "
+                << worst_aero << " per rev; " << fast.steps << " steps, estimate " << fast.error_estimate << ", "
+                << fast.rhs_evaluations << " products N X\n";
     }
-    EXPECT_GT(compared, 10);
-    std::cout << "  structured vs CVODE 1e-11: structural " << worst << ", aerodynamic (" << compared << ") "
-              << worst_aero << " per rev; " << fast.steps << " steps, estimate " << fast.error_estimate << "\n";
   }
+}
+
+// Lawson-DOP853 (`lawson8`) against Lawson RK4 (`structured`) on the six cases at mu 0.1-0.4
+// (unsteady, harmonic-balance response): both meet their bound, the structural exponents agree to
+// 1e-7 per rev; the step count follows the estimate (soft-in-plane at mu 0.3: a bound 100 times
+// tighter takes more steps and meets it). Prints steps, products N X and times (not asserted).
+TEST(Augmented, Lawson8MatchesLawson4OnTheSixCases) {
+  int compared = 0;
+  for (const char* name : {"soft_inplane", "stiff_inplane", "hingeless_offset5", "articulated_offset5", "torsionally_stiff", "oh6a"}) {
+    const test_util::Setup s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/" + name + ".toml", 8 * kDeg);
+    for (double mu : {0.1, 0.2, 0.3, 0.4}) {
+      SCOPED_TRACE(std::string(name) + " mu " + std::to_string(mu));
+      Controls c;
+      c.mu = mu, c.theta0 = 8 * kDeg, c.theta1s = -4 * kDeg * mu / 0.3, c.theta1c = 1 * kDeg * mu / 0.3, c.lambda = 0.02;
+      const auto mm = s.rotor->model(c.theta0, ModelOptions{});
+      const BladeModel& model = *mm.model;
+      ResponseOptions ro;
+      ro.floquet = false;
+      ro.solver = PeriodicSolver::harmonic_balance;
+      const auto p = solve_periodic(model, c, ro, s.labels);
+      if (!p.converged) {
+        std::cout << "  " << name << " mu " << mu << ": no periodic response (" << p.failure << "), skipped\n";
+        continue;
+      }
+      ResponseOptions r4 = ro, r8 = ro;
+      r4.augmented_integrator = ResponseOptions::AugmentedIntegrator::structured;
+      r8.augmented_integrator = ResponseOptions::AugmentedIntegrator::lawson8;
+      AugmentedFloquet f4, f8;
+      const bool ok4 = augmented_floquet(model, c, p.y, p.H, r4, next_rtol(p, r4), s.labels, f4);
+      const bool ok8 = augmented_floquet(model, c, p.y, p.H, r8, next_rtol(p, r8), s.labels, f8);
+      EXPECT_EQ(ok4, ok8) << f4.failure << " / " << f8.failure;
+      if (!ok4 || !ok8) continue;
+      ++compared;
+      EXPECT_LE(f8.error_estimate, r8.augmented_tolerance);
+      ASSERT_EQ(f4.structural.size(), f8.structural.size());
+      const double d = worst_nearest(f4.structural, f8.structural);
+      EXPECT_LT(d, 1e-7);
+      std::printf("  %-20s mu %.1f: RK4 %4d steps %5ld N X est %.1e %6.1f ms | DOP853 %3d steps %5ld N X est %.1e %6.1f ms | structural %.1e\n",
+                  name, mu, f4.steps, f4.rhs_evaluations, f4.error_estimate, 1e3 * f4.time_s, f8.steps, f8.rhs_evaluations,
+                  f8.error_estimate, 1e3 * f8.time_s, d);
+      if (std::string(name) == "soft_inplane" && mu == 0.3) {
+        ResponseOptions rt = r8;
+        rt.augmented_tolerance = 1e-9;
+        AugmentedFloquet ft;
+        ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rt, next_rtol(p, rt), s.labels, ft)) << ft.failure;
+        EXPECT_GT(ft.steps, f8.steps);
+        EXPECT_LE(ft.error_estimate, rt.augmented_tolerance);
+        EXPECT_LT(worst_nearest(ft.structural, f8.structural), 1e-7);
+        std::printf("  soft_inplane mu 0.3, bound 1e-9: DOP853 %d steps, estimate %.1e\n", ft.steps, ft.error_estimate);
+      }
+    }
+  }
+  EXPECT_GE(compared, 20);
 }
 
 // The typical-section model with its states (issue 16 item 1): the augmented matrix of

@@ -453,12 +453,11 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   if (opt.tabulate > 0) d.build_table(opt.tabulate | 1), d.pack_table();
   double tol = std::max(opt.rtol_min, rtol);
   bool ok = true;
-  if (opt.augmented_integrator == ResponseOptions::AugmentedIntegrator::structured) {
-    // Lawson RK4 with the constant 2 x 2 blocks of 4.21 exact: exp([0 1; A21 A22] tau) per station,
-    // for the one fraction tau = h/2 the scheme uses (cached).
+  const bool lawson8 = opt.augmented_integrator == ResponseOptions::AugmentedIntegrator::lawson8;
+  if (opt.augmented_integrator != ResponseOptions::AugmentedIntegrator::cvode) {
+    // Lawson RK4 (structured) or Lawson-DOP853 (lawson8) with the constant 2 x 2 blocks of 4.21 and
+    // the psi-averaged structural block exact.
     tol = opt.augmented_tolerance;
-    double tau_cached = std::numeric_limits<double>::quiet_NaN();
-    std::vector<Eigen::Matrix2d> E(static_cast<std::size_t>(ns));
     SplitPeriodicSystem S;
     S.n = n;
     // A0's structural block: the psi-average [0 I; mean Kq] (the tabulated mean; or the 16-point average).
@@ -480,33 +479,58 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
       augmented_apply_coupling(d.cur, d.aero, X, Y);
       Y.topRows(2 * m).noalias() -= As * X.topRows(2 * m);
     };
+    // exp(A0 tau) for every tau the integrator uses (Lawson RK4: h/2; Lawson-DOP853: +-c_i h and h, per
+    // pass), cached by the exact tau. The station blocks [e00 e01; e10 e11] = exp([0 1; A21 A22] tau) are
+    // stored as p = (e00, e11), q = (e01, e10) per station, so a column's aerodynamic part is updated as
+    // x_k <- p_k x_k + q_k x_(k xor 1) over contiguous pairs.
+    struct ExpA0 {
+      double tau = 0.0;
+      Eigen::MatrixXd Es;
+      std::vector<double> p, q;
+    };
+    std::vector<ExpA0> exps;
     S.apply_exp_A0 = [&](double tau, Eigen::MatrixXd& X) {
-      if (tau != tau_cached) {
+      const ExpA0* ex = nullptr;
+      for (const ExpA0& e : exps)
+        if (e.tau == tau) {
+          ex = &e;
+          break;
+        }
+      if (!ex) {
+        ExpA0 e;
+        e.tau = tau;
+        e.Es = (As * tau).exp();
+        e.p.resize(static_cast<std::size_t>(2 * ns));
+        e.q.resize(static_cast<std::size_t>(2 * ns));
         for (int s = 0; s < ns; ++s) {
           const auto& a = d.aero[static_cast<std::size_t>(s)];
           Eigen::Matrix2d A0;
           A0 << 0.0, 1.0, a.a21, a.a22;
-          E[static_cast<std::size_t>(s)] = (A0 * tau).exp();
+          const Eigen::Matrix2d Et = (A0 * tau).exp();
+          const auto k = static_cast<std::size_t>(2 * s);
+          e.p[k] = Et(0, 0), e.p[k + 1] = Et(1, 1), e.q[k] = Et(0, 1), e.q[k + 1] = Et(1, 0);
         }
-        Es = (As * tau).exp();
-        tau_cached = tau;
+        exps.push_back(std::move(e));
+        ex = &exps.back();
       }
       top = X.topRows(2 * m);
-      X.topRows(2 * m).noalias() = Es * top;
+      X.topRows(2 * m).noalias() = ex->Es * top;
+      const double* p = ex->p.data();
+      const double* q = ex->q.data();
       for (Eigen::Index j = 0; j < X.cols(); ++j) {  // column by column (contiguous)
         double* x = X.col(j).data() + 2 * m;
-        for (int s = 0; s < ns; ++s) {
-          const Eigen::Matrix2d& e = E[static_cast<std::size_t>(s)];
-          const double x1 = x[2 * s], x2 = x[2 * s + 1];
-          x[2 * s] = e(0, 0) * x1 + e(0, 1) * x2;
-          x[2 * s + 1] = e(1, 0) * x1 + e(1, 1) * x2;
+        for (int k = 0; k < 2 * ns; k += 2) {
+          const double x1 = x[k], x2 = x[k + 1];
+          x[k] = p[k] * x1 + q[k] * x2;
+          x[k + 1] = p[k + 1] * x2 + q[k + 1] * x1;
         }
       }
     };
     MonodromyOptions mo;
     mo.tolerance = tol;
+    if (lawson8) mo.initial_steps = 32;
     MonodromyInfo info;
-    out.transition = monodromy_lawson4(S, mo, &info);
+    out.transition = lawson8 ? monodromy_lawson8(S, mo, &info) : monodromy_lawson4(S, mo, &info);
     out.steps = info.steps;
     out.error_estimate = info.error_estimate;
     for (Eigen::Index i = 0; i < out.transition.size(); ++i)
@@ -561,7 +585,7 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   // aerodynamic roots of the outer stations (~ -0.3 k per rev, k up to 36: multipliers ~1e-30) are not.
   // The structured integrator measures its error (the Richardson estimate, <= its tolerance); CVODE's
   // is taken as its tolerance.
-  const bool structured = opt.augmented_integrator == ResponseOptions::AugmentedIntegrator::structured;
+  const bool structured = opt.augmented_integrator != ResponseOptions::AugmentedIntegrator::cvode;
   const double err = structured ? out.error_estimate : tol;
   const double resolve_floor = 1e4 * std::max(err, 1e3 * std::numeric_limits<double>::epsilon()) *
                        out.transition.cwiseAbs().rowwise().sum().maxCoeff();
@@ -648,7 +672,7 @@ bool augmented_floquet(const BladeModel& model, const Controls& c, const Fourier
     const bool ok = augmented_floquet_once(model, c, y, H, o, rtol, labels, out);
     spent += out.time_s;
     out.time_s = spent;
-    const bool structured = o.augmented_integrator == ResponseOptions::AugmentedIntegrator::structured;
+    const bool structured = o.augmented_integrator != ResponseOptions::AugmentedIntegrator::cvode;
     if (ok || !out.resolution_limited || !structured || attempt == 2 || o.augmented_tolerance <= 1e-12) return ok;
     o.augmented_tolerance = std::max(1e-12, o.augmented_tolerance * 1e-3);
   }

@@ -100,6 +100,127 @@ Eigen::MatrixXd lawson_pass(const SplitPeriodicSystem& S, double T, int N, long&
   return Z;
 }
 
+// Dormand & Prince's explicit Runge-Kutta pair 8(5,3), 12 stages, order 8: the coefficients as
+// published by E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary Differential Equations I",
+// 2nd ed., Springer 1993, section II.10 (the method of Dormand & Prince 1980 as revised there), and
+// in the same authors' code dop853.f (its PARAMETER statements): c_i, the nonzero a_ij, b_i. The
+// embedded weights of that code are not used here (the step count is controlled by step doubling:
+// monodromy_lawson8).
+namespace dop853 {
+constexpr int stages = 12;
+constexpr double c[stages] = {0.0,
+                              0.526001519587677318785587544488e-01,
+                              0.789002279381515978178381316732e-01,
+                              0.118350341907227396726757197510e+00,
+                              0.281649658092772603273242802490e+00,
+                              0.333333333333333333333333333333e+00,
+                              0.25e+00,
+                              0.307692307692307692307692307692e+00,
+                              0.651282051282051282051282051282e+00,
+                              0.6e+00,
+                              0.857142857142857142857142857142e+00,
+                              1.0};
+// The nonzero a_ij (0-based stage indices i > j).
+struct Entry {
+  int i, j;
+  double a;
+};
+constexpr Entry a[] = {
+    {1, 0, 5.26001519587677318785587544488e-02},
+    {2, 0, 1.97250569845378994544595329183e-02},  {2, 1, 5.91751709536136983633785987549e-02},
+    {3, 0, 2.95875854768068491816892993775e-02},  {3, 2, 8.87627564304205475450678981324e-02},
+    {4, 0, 2.41365134159266685502369798665e-01},  {4, 2, -8.84549479328286085344864962717e-01},
+    {4, 3, 9.24834003261792003115737966543e-01},
+    {5, 0, 3.7037037037037037037037037037e-02},   {5, 3, 1.70828608729473871279604482173e-01},
+    {5, 4, 1.25467687566822425016691814123e-01},
+    {6, 0, 3.7109375e-02},                        {6, 3, 1.70252211019544039314978060272e-01},
+    {6, 4, 6.02165389804559606850219397283e-02},  {6, 5, -1.7578125e-02},
+    {7, 0, 3.70920001185047927108779319836e-02},  {7, 3, 1.70383925712239993810214054705e-01},
+    {7, 4, 1.07262030446373284651809199168e-01},  {7, 5, -1.53194377486244017527936158236e-02},
+    {7, 6, 8.27378916381402288758473766002e-03},
+    {8, 0, 6.24110958716075717114429577812e-01},  {8, 3, -3.36089262944694129406857109825e+00},
+    {8, 4, -8.68219346841726006818189891453e-01}, {8, 5, 2.75920996994467083049415600797e+01},
+    {8, 6, 2.01540675504778934086186788979e+01},  {8, 7, -4.34898841810699588477366255144e+01},
+    {9, 0, 4.77662536438264365890433908527e-01},  {9, 3, -2.48811461997166764192642586468e+00},
+    {9, 4, -5.90290826836842996371446475743e-01}, {9, 5, 2.12300514481811942347288949897e+01},
+    {9, 6, 1.52792336328824235832596922938e+01},  {9, 7, -3.32882109689848629194453265587e+01},
+    {9, 8, -2.03312017085086261358222928593e-02},
+    {10, 0, -9.3714243008598732571704021658e-01}, {10, 3, 5.18637242884406370830023853209e+00},
+    {10, 4, 1.09143734899672957818500254654e+00}, {10, 5, -8.14978701074692612513997267357e+00},
+    {10, 6, -1.85200656599969598641566180701e+01}, {10, 7, 2.27394870993505042818970056734e+01},
+    {10, 8, 2.49360555267965238987089396762e+00}, {10, 9, -3.0467644718982195003823669022e+00},
+    {11, 0, 2.27331014751653820792359768449e+00}, {11, 3, -1.05344954667372501984066689879e+01},
+    {11, 4, -2.00087205822486249909675718444e+00}, {11, 5, -1.79589318631187989172765950534e+01},
+    {11, 6, 2.79488845294199600508499808837e+01}, {11, 7, -2.85899827713502369474065508674e+00},
+    {11, 8, -8.87285693353062954433549289258e+00}, {11, 9, 1.23605671757943030647266201528e+01},
+    {11, 10, 6.43392746015763530355970484046e-01},
+};
+constexpr double b[stages] = {5.42937341165687622380535766363e-02,
+                              0.0,
+                              0.0,
+                              0.0,
+                              0.0,
+                              4.45031289275240888144113950566e+00,
+                              1.89151789931450038304281599044e+00,
+                              -5.8012039600105847814672114227e+00,
+                              3.1116436695781989440891606237e-01,
+                              -1.52160949662516078556178806805e-01,
+                              2.01365400804030348374776537501e-01,
+                              4.47106157277725905176885569043e-02};
+}  // namespace dop853
+
+// W = X + sum_t f_t K_t over the whole matrices, in chunks that stay in the first-level cache (one
+// pass over memory instead of one per term).
+void combine(Eigen::MatrixXd& W, const Eigen::MatrixXd& X, const double* f, const Eigen::MatrixXd* const* K, int terms) {
+  const Eigen::Index size = X.size(), chunk = 512;
+  double* w = W.data();
+  const double* x = X.data();
+  for (Eigen::Index o = 0; o < size; o += chunk) {
+    const Eigen::Index len = std::min(chunk, size - o);
+    Eigen::Map<Eigen::ArrayXd> wc(w + o, len);
+    wc = Eigen::Map<const Eigen::ArrayXd>(x + o, len);
+    for (int t = 0; t < terms; ++t) wc += f[t] * Eigen::Map<const Eigen::ArrayXd>(K[t]->data() + o, len);
+  }
+}
+
+// N uniform Lawson-DOP853 steps over the period, in the frame of the step start (E(tau) = exp(A0 tau)):
+//   Z_i = X_n + h sum_{j<i} a_ij K_j,   K_i = E(-c_i h) N(t_n + c_i h) E(c_i h) Z_i,
+//   X_{n+1} = E(h) (X_n + h sum_i b_i K_i).
+// The last stage has c = 1: its term is added after the exponential (E(h) E(-h) = I), so a step
+// costs 12 products N X and 22 exponential applications.
+Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long& evals) {
+  using namespace dop853;
+  const int n = S.n, last = stages - 1;
+  const double h = T / N;
+  Eigen::MatrixXd X = Eigen::MatrixXd::Identity(n, n), W(n, n), Y(n, n);
+  std::vector<Eigen::MatrixXd> K(static_cast<std::size_t>(stages), Eigen::MatrixXd(n, n));
+  constexpr int na = static_cast<int>(sizeof a / sizeof a[0]);
+  double f[stages];
+  const Eigen::MatrixXd* terms[stages];
+  for (int step = 0; step < N; ++step) {
+    const double t = step * h;
+    S.apply_N(t, X, K[0]);
+    int e = 0;
+    for (int i = 1; i < stages; ++i) {
+      int nt = 0;
+      for (; e < na && a[e].i == i; ++e, ++nt) f[nt] = h * a[e].a, terms[nt] = &K[static_cast<std::size_t>(a[e].j)];
+      combine(W, X, f, terms, nt);
+      S.apply_exp_A0(c[i] * h, W);
+      Eigen::MatrixXd& Ki = i == last ? Y : K[static_cast<std::size_t>(i)];
+      S.apply_N(t + c[i] * h, W, Ki);
+      if (i != last) S.apply_exp_A0(-c[i] * h, Ki);
+    }
+    evals += stages;
+    int nt = 0;
+    for (int i = 0; i < last; ++i)
+      if (b[i] != 0.0) f[nt] = h * b[i], terms[nt++] = &K[static_cast<std::size_t>(i)];
+    combine(W, X, f, terms, nt);
+    S.apply_exp_A0(h, W);
+    X.noalias() = W + (h * b[last]) * Y;
+  }
+  return X;
+}
+
 // Accepted pair (N, 2N) by the Richardson estimate of a method of global order 4.
 template <class Pass>
 Eigen::MatrixXd richardson_order4(const Pass& pass, const MonodromyOptions& o, MonodromyInfo& inf) {
@@ -155,6 +276,59 @@ Eigen::MatrixXd monodromy_lawson4(const SplitPeriodicSystem& S, const MonodromyO
     N *= 2;
     p1 = p2;
     r0 = r1;
+  }
+  if (info) *info = inf;
+  return result;
+}
+
+Eigen::MatrixXd lawson8_steps(const SplitPeriodicSystem& S, int steps, double period, long* evaluations) {
+  if (S.n < 1 || !S.apply_N || !S.apply_exp_A0 || steps < 1) throw std::invalid_argument("lawson8_steps: incomplete system");
+  long ev = 0;
+  Eigen::MatrixXd P = lawson8_pass(S, period, steps, ev);
+  if (evaluations) *evaluations += ev;
+  return P;
+}
+
+Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& S, const MonodromyOptions& o, MonodromyInfo* info) {
+  if (S.n < 1 || !S.apply_N || !S.apply_exp_A0) throw std::invalid_argument("monodromy_lawson8: incomplete system");
+  MonodromyInfo inf;
+  // Step doubling: passes with N and 2N uniform steps. Lawson-DOP853's global error is
+  // c8 h^8 + c9 h^9 + ..., but the h^9 term is not small at the step counts used: on the full
+  // linearization (soft-in-plane, mu 0.3) the ratio of the errors of P(N) and P(2N) is 118-224 at
+  // N = 24-96 (observed order 6.9-7.8), so |P(2N) - P(N)| / 255 would underestimate P(2N)'s error
+  // by up to 2x. The estimate is |P(2N) - P(N)| / 63 (relative to the largest entry of P(2N)), an
+  // upper estimate of P(2N)'s error for any observed order >= 6. The returned
+  // P(2N) + (P(2N) - P(N)) / 255 removes the h^8 term (there: 1.9-8x smaller error than P(2N) at
+  // 48-192 steps), so the estimate bounds its error too.
+  int N = std::max(1, o.initial_steps);
+  Eigen::MatrixXd coarse = lawson8_pass(S, o.period, N, inf.evaluations), fine, result;
+  inf.total_steps = N;
+  for (;;) {
+    if (2 * N > o.max_steps) break;
+    fine = lawson8_pass(S, o.period, 2 * N, inf.evaluations);
+    inf.total_steps += 2 * N;
+    inf.steps = 2 * N;
+    inf.error_estimate = max_abs(fine - coarse) / 63.0 / std::max(max_abs(fine), 1e-300);
+    result = fine + (fine - coarse) / 255.0;
+    if (!std::isfinite(inf.error_estimate)) break;
+    if (inf.error_estimate <= o.tolerance) {
+      inf.converged = true;
+      break;
+    }
+    // The fine-pass step count that brings the estimate to half the tolerance by the h^8 law; the
+    // cheaper of a doubling (the fine pass reused as the next coarse one) and a new pair reaching it
+    // (at most 4 times the steps per retry: an estimate far above the tolerance is not in the h^8 range).
+    const double grow = std::pow(2.0 * inf.error_estimate / o.tolerance, 0.125);
+    const double want = std::ceil(2 * N * std::min(grow, 4.0));
+    if (want <= 4 * N && 4 * N <= 1.5 * want) {
+      coarse.swap(fine);
+      N *= 2;
+    } else {
+      N = static_cast<int>(std::ceil(want / 2));
+      if (2 * N > o.max_steps) break;
+      coarse = lawson8_pass(S, o.period, N, inf.evaluations);
+      inf.total_steps += N;
+    }
   }
   if (info) *info = inf;
   return result;

@@ -127,7 +127,9 @@ AugmentedHover solve_hover_full(const BladeModel& model, const Controls& control
 // opt.augmented_integrator: `structured` (default) Lawson RK4 with A0 = the constant 2 x 2 blocks of
 // 4.21 and the psi-averaged structural block [0 I; mean Kq] exact and N(psi) = A(psi) - A0 applied
 // blockwise (augmented_apply_coupling), error-controlled by Richardson extrapolation
-// (floquet_integrator.hpp, opt.augmented_tolerance); `cvode` CVODE Adams with the right-hand side
+// (floquet_integrator.hpp, opt.augmented_tolerance); `lawson8` the Lawson form of DOP853 on the same
+// split, step-doubling controlled (monodromy_lawson8; apply_exp_A0 caches exp(A0 tau) for every tau
+// it is called with); `cvode` CVODE Adams with the right-hand side
 // augmented_apply at the tolerance rtol (the reference). Returns false with `failure` set when the
 // integration fails or does not reach its error bound, or when fewer than 2m structural exponents
 // are resolved (then after tightening the structured integrator's bound by 1e-3, twice at most:
@@ -136,8 +138,8 @@ struct AugmentedFloquet {
   Eigen::MatrixXd transition;                  // n x n
   std::vector<AugmentedExponent> structural, aerodynamic;
   long model_evaluations = 0, rhs_evaluations = 0;
-  int steps = 0;                  // structured integrator: steps of the accepted (finer) pass
-  double error_estimate = 0.0;    // structured integrator: its Richardson estimate (relative)
+  int steps = 0;                  // structured integrators: steps of the accepted (finer) pass
+  double error_estimate = 0.0;    // structured integrators: their error estimate (relative)
   double time_s = 0.0;
   std::string failure;
   // false with this set: some structural multipliers are below the integration's resolution (after

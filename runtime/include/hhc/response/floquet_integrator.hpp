@@ -47,7 +47,8 @@ struct MonodromyOptions {
 struct MonodromyInfo {
   int steps = 0;              // steps of the finer integration of the accepted pair (N, 2N)
   double error_estimate = 0;  // Richardson estimate of its relative error (the extrapolation's is smaller)
-  long evaluations = 0;       // calls of A
+  long evaluations = 0;       // calls of A (split systems: products N X)
+  long total_steps = 0;       // steps of all passes (monodromy_lawson8; the others leave it 0)
   bool converged = false;     // error_estimate <= tolerance within max_steps
 };
 
@@ -67,7 +68,8 @@ struct SplitPeriodicSystem {
   int n = 0;
   // Y = N(psi) X (X, Y: n x c).
   std::function<void(double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y)> apply_N;
-  // X <- exp(A0 tau) X, for the step fractions tau the method uses (tau in [0, h]).
+  // X <- exp(A0 tau) X, for the step fractions tau the method uses (Lawson RK4: tau = h/2; Lawson-DOP853:
+  // tau = +-c_i h and h, negative too).
   std::function<void(double tau, Eigen::MatrixXd& X)> apply_exp_A0;
 };
 
@@ -78,5 +80,25 @@ struct SplitPeriodicSystem {
 // products N X on the n x n matrix and the exponentials of A0 (docs/response.md).
 Eigen::MatrixXd monodromy_lawson4(const SplitPeriodicSystem& system, const MonodromyOptions& options = {},
                                   MonodromyInfo* info = nullptr);
+
+// The same split system by the Lawson form of Dormand & Prince's 8th-order explicit Runge-Kutta
+// method (the 12-stage DOP853 of Hairer, Norsett & Wanner): in the frame of the step start,
+//   Z_i = X_n + h sum_j a_ij K_j,  K_i = exp(-A0 c_i h) N(t_n + c_i h) exp(A0 c_i h) Z_i,
+//   X_{n+1} = exp(A0 h) (X_n + h sum_i b_i K_i),
+// so A0 is exact and the global error is c8 h^8 + O(h^9) in N alone. Uniform steps, the count from
+// step doubling: passes with N and 2N steps (N = initial_steps first); the estimate of P(2N)'s error is
+// |P(2N) - P(N)| / 63 relative to its largest entry (valid for an observed order >= 6: the h^9 term
+// is not small at the step counts used, see the .cpp); when it is above the tolerance the fine count is
+// predicted from the h^8 law for half the tolerance and the pair recomputed (the fine pass reused as
+// the next coarse one when a doubling is the cheaper way there). Returns the extrapolation
+// P(2N) + (P(2N) - P(N)) / 255, whose error the estimate bounds. A step costs 12 products N X and 22
+// exponential applications (apply_exp_A0 is called with the taus +-c_i h and h: cache them);
+// MonodromyInfo::steps is the fine pass, total_steps all passes.
+Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& system, const MonodromyOptions& options = {},
+                                  MonodromyInfo* info = nullptr);
+// One Lawson-DOP853 pass of `steps` uniform steps over `period`, no error control (the method alone:
+// its order of convergence is tested on it). evaluations (optional) is increased by the products N X.
+Eigen::MatrixXd lawson8_steps(const SplitPeriodicSystem& system, int steps, double period = 2.0 * M_PI,
+                              long* evaluations = nullptr);
 
 }  // namespace hhc::response

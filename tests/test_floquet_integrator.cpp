@@ -1,0 +1,181 @@
+// The Lawson integrators of split periodic systems x' = (A0 + N(psi)) x (runtime/src/response/
+// floquet_integrator.cpp): monodromy_lawson8 (Lawson form of DOP853) and monodromy_lawson4 (Lawson
+// RK4) on synthetic systems whose monodromy is known in closed form. Checks: the order of convergence
+// (constant A: the monodromy is exp(A T); a periodic one: a periodic change of variables of a constant
+// system), the step-doubling estimate against the actual error, and that the step count follows the
+// estimate (a tighter tolerance takes more steps).
+#include <gtest/gtest.h>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <cmath>
+#include <cstdio>
+
+#include "hhc/response/floquet_integrator.hpp"
+
+using namespace hhc::response;
+
+namespace {
+
+// A0 = blockdiag([0 1; -w^2 -2 z w] (a structural-like oscillator), [0 1; a21 a22] (two stiff
+// "aerodynamic" blocks with roots down to about -11)); its exponential in closed form by Eigen.
+struct Split {
+  Eigen::MatrixXd A0;
+  Split() {
+    A0 = Eigen::MatrixXd::Zero(6, 6);
+    A0.block<2, 2>(0, 0) << 0.0, 1.0, -7.5 * 7.5, -0.3;
+    A0.block<2, 2>(2, 2) << 0.0, 1.0, -17.7, -14.6;  // roots about -1.4 and -12.6 (k ~ 36 in 4.57)
+    A0.block<2, 2>(4, 4) << 0.0, 1.0, -4.4, -8.3;
+  }
+  std::function<void(double, Eigen::MatrixXd&)> exp_A0() const {
+    return [A0 = A0](double tau, Eigen::MatrixXd& X) {
+      const Eigen::MatrixXd E = (A0 * tau).exp();
+      X = E * X;
+    };
+  }
+};
+
+double rel_err(const Eigen::MatrixXd& P, const Eigen::MatrixXd& ref) {
+  return (P - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
+}
+
+// A coupling with the stiff blocks: constant N0.
+Eigen::MatrixXd coupling() {
+  Eigen::MatrixXd N0(6, 6);
+  N0 << 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,    //
+      0.4, -0.2, 0.8, 0.3, -0.5, 0.1,    //
+      0.0, 0.0, 0.0, 0.0, 0.0, 0.0,      //
+      1.5, 0.7, 0.0, 0.0, 0.2, 0.0,      //
+      0.0, 0.0, 0.0, 0.0, 0.0, 0.0,      //
+      -0.9, 0.6, 0.1, 0.0, 0.0, 0.0;
+  return N0;
+}
+
+// The periodic system x = P(psi) z, z' = B z with P = exp(S sin psi) (P(0) = P(2 pi) = I, periodic):
+// x' = (S cos psi + P B P^-1) x, monodromy exp(2 pi B). Split: A0 as above, N = A(psi) - A0.
+struct Periodic {
+  Split sp;
+  Eigen::MatrixXd S, B;
+  Periodic() {
+    B = sp.A0 + coupling();
+    S = Eigen::MatrixXd::Zero(6, 6);
+    S(0, 1) = 0.03, S(1, 0) = -0.2, S(1, 3) = 0.05, S(3, 0) = 0.1, S(5, 1) = -0.05, S(4, 5) = 0.02;
+  }
+  Eigen::MatrixXd A(double psi) const {
+    const Eigen::MatrixXd P = (S * std::sin(psi)).exp(), Pi = (-S * std::sin(psi)).exp();
+    return S * std::cos(psi) + P * B * Pi;
+  }
+  SplitPeriodicSystem system() const {
+    SplitPeriodicSystem s;
+    s.n = 6;
+    s.apply_N = [this](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) { Y = (A(psi) - sp.A0) * X; };
+    s.apply_exp_A0 = sp.exp_A0();
+    return s;
+  }
+  Eigen::MatrixXd monodromy() const { return (B * (2 * M_PI)).exp(); }
+};
+
+// One accepted pair (N, 2N) whatever the estimate: a huge tolerance returns P(2N).
+MonodromyOptions fixed_pair(int N) {
+  MonodromyOptions o;
+  o.initial_steps = N;
+  o.tolerance = 1e300;
+  return o;
+}
+
+}  // namespace
+
+// Constant A = A0 + N0: the monodromy is exp(2 pi A). Lawson-DOP853's error falls as h^8 (single
+// passes, lawson8_steps), and a step is 12 products N X.
+TEST(FloquetIntegrator, Lawson8OrderOnAConstantSystem) {
+  const Split sp;
+  const Eigen::MatrixXd N0 = coupling(), ref = ((sp.A0 + N0) * (2 * M_PI)).exp();
+  SplitPeriodicSystem s;
+  s.n = 6;
+  s.apply_N = [&](double, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) { Y = N0 * X; };
+  s.apply_exp_A0 = sp.exp_A0();
+  long ev = 0;
+  const double e1 = rel_err(lawson8_steps(s, 24, 2 * M_PI, &ev), ref);
+  const double e2 = rel_err(lawson8_steps(s, 48, 2 * M_PI, &ev), ref);
+  const double order = std::log2(e1 / e2);
+  std::printf("constant system: 24 steps %.2e, 48 steps %.2e: order %.2f\n", e1, e2, order);
+  EXPECT_EQ(ev, 12 * (24 + 48));
+  EXPECT_GT(order, 7.5);
+  EXPECT_LT(order, 8.7);
+  // The error-controlled driver: the accepted pair's fine pass and all passes in MonodromyInfo.
+  MonodromyInfo info;
+  monodromy_lawson8(s, fixed_pair(16), &info);
+  EXPECT_EQ(info.steps, 32);
+  EXPECT_EQ(info.total_steps, 16 + 32);
+  EXPECT_EQ(info.evaluations, 12 * (16 + 32));
+}
+
+// The periodic system of known monodromy: order 8 for single Lawson-DOP853 passes (7.4 and 7.8 from
+// 64 to 256 steps), and the estimate of monodromy_lawson8 (pair N, 2N) bounds the actual errors of both
+// P(2N) and the returned extrapolation.
+TEST(FloquetIntegrator, Lawson8OrderOnAPeriodicSystem) {
+  const Periodic p;
+  const SplitPeriodicSystem s = p.system();
+  const Eigen::MatrixXd ref = p.monodromy();
+  double prev = 0.0;
+  for (int N : {32, 64, 128, 256}) {
+    const double e = rel_err(lawson8_steps(s, N), ref);
+    MonodromyInfo info;
+    const double ex = rel_err(monodromy_lawson8(s, fixed_pair(N / 2), &info), ref);
+    std::printf("periodic system: %d steps: error %.2e; pair (%d, %d): estimate %.2e, error of the extrapolation %.2e", N, e,
+                N / 2, N, info.error_estimate, ex);
+    if (prev > 0.0) std::printf(", order %.2f", std::log2(prev / e));
+    std::printf("\n");
+    EXPECT_LE(ex, info.error_estimate) << N << " steps";
+    EXPECT_LE(e, info.error_estimate) << N << " steps";
+    if (prev > 0.0 && N >= 128) {  // 32 -> 64 steps: 6.8, not yet in the h^8 range
+      EXPECT_GT(std::log2(prev / e), 7.0) << N << " steps";
+      EXPECT_LT(std::log2(prev / e), 8.7) << N << " steps";
+    }
+    prev = e;
+  }
+}
+
+// The step count follows the estimate: a tighter tolerance takes more steps, each run stops at the
+// first pair whose estimate is below its tolerance, and the estimate bounds the actual error.
+TEST(FloquetIntegrator, Lawson8StepCountFromErrorEstimate) {
+  const Periodic p;
+  const SplitPeriodicSystem s = p.system();
+  const Eigen::MatrixXd ref = p.monodromy();
+  MonodromyOptions loose, tight;
+  loose.initial_steps = tight.initial_steps = 8;
+  loose.tolerance = 1e-6;
+  tight.tolerance = 1e-11;
+  MonodromyInfo il, it;
+  const double el = rel_err(monodromy_lawson8(s, loose, &il), ref);
+  const double et = rel_err(monodromy_lawson8(s, tight, &it), ref);
+  std::printf("loose: %d steps (%ld in all), estimate %.1e, error %.1e; tight: %d steps (%ld), estimate %.1e, error %.1e\n",
+              il.steps, il.total_steps, il.error_estimate, el, it.steps, it.total_steps, it.error_estimate, et);
+  EXPECT_TRUE(il.converged && it.converged);
+  EXPECT_GT(it.steps, il.steps);
+  EXPECT_LE(il.error_estimate, loose.tolerance);
+  EXPECT_LE(it.error_estimate, tight.tolerance);
+  EXPECT_LE(el, loose.tolerance);
+  EXPECT_LE(et, tight.tolerance);
+  // Not a constant: the accepted fine pass is larger than the first one for the tight tolerance.
+  EXPECT_GT(it.steps, 2 * tight.initial_steps);
+}
+
+// Lawson RK4 (the `structured` integrator) on the same periodic system: its returned double
+// extrapolation is within its estimate, and Lawson-DOP853 reaches the same tolerance in far fewer steps.
+TEST(FloquetIntegrator, Lawson4AndLawson8AgreeOnAPeriodicSystem) {
+  const Periodic p;
+  const SplitPeriodicSystem s = p.system();
+  const Eigen::MatrixXd ref = p.monodromy();
+  MonodromyOptions o;
+  o.tolerance = 1e-9;
+  MonodromyInfo i4, i8;
+  const double e4 = rel_err(monodromy_lawson4(s, o, &i4), ref);
+  const double e8 = rel_err(monodromy_lawson8(s, o, &i8), ref);
+  std::printf("tolerance 1e-9: Lawson RK4 %d steps (%ld evaluations), error %.1e; Lawson-DOP853 %d steps (%ld), error %.1e\n",
+              i4.steps, i4.evaluations, e4, i8.steps, i8.evaluations, e8);
+  EXPECT_TRUE(i4.converged && i8.converged);
+  EXPECT_LE(e4, o.tolerance);
+  EXPECT_LE(e8, o.tolerance);
+  EXPECT_LT(i8.total_steps, i4.steps);
+}
