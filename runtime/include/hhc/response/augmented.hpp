@@ -124,11 +124,11 @@ AugmentedHover solve_hover_full(const BladeModel& model, const Controls& control
 // Floquet analysis with the full linearization about a converged periodic response (y, H Fourier
 // series, H per station), structured: the transition matrix of the 2m + 2ns states from a
 // trigonometric table of the blocks (opt.tabulate azimuths, 0: the model at every step), by
-// opt.augmented_integrator: `structured` (default) Lawson RK4 with A0 = the constant 2 x 2 blocks of
+// opt.augmented_integrator: `lawson8` (default) or `structured` Lawson RK4 with A0 = the constant 2 x 2 blocks of
 // 4.21 and the psi-averaged structural block [0 I; mean Kq] exact and N(psi) = A(psi) - A0 applied
 // blockwise (augmented_apply_coupling), error-controlled by Richardson extrapolation
-// (floquet_integrator.hpp, opt.augmented_tolerance); `lawson8` the Lawson form of DOP853 on the same
-// split, step-doubling controlled (monodromy_lawson8; apply_exp_A0 caches exp(A0 tau) for every tau
+// (floquet_integrator.hpp, opt.augmented_tolerance); `lawson8` is the Lawson form of DOP853 on the
+// same split, step-doubling controlled (monodromy_lawson8; apply_exp_A0 caches exp(A0 tau) for every tau
 // it is called with); `cvode` CVODE Adams with the right-hand side
 // augmented_apply at the tolerance rtol (the reference). Returns false with `failure` set when the
 // integration fails or does not reach its error bound, or when fewer than 2m structural exponents

@@ -54,9 +54,10 @@ struct ResponseOptions {
   // structural block; floquet_integrator.hpp), accepted when the Richardson estimate of its
   // extrapolated monodromy is below augmented_tolerance (relative to the largest entry); cvode =
   // CVODE Adams on the same right-hand side at the quasilinearization's last tolerance, kept as the
-  // reference (docs/response.md); lawson8 = Lawson-DOP853 (order 8) on the same split, accepted when the
-  // step-doubling estimate of its monodromy's error is below augmented_tolerance (floquet_integrator.hpp).
-  enum class AugmentedIntegrator { structured, cvode, lawson8 } augmented_integrator = AugmentedIntegrator::structured;
+  // reference (docs/response.md); lawson8 (the default) = Lawson-DOP853 (order 8) on the same split,
+  // accepted when the step-doubling estimate of its monodromy's error is below augmented_tolerance
+  // (floquet_integrator.hpp): fewer products N X than Lawson RK4 on the six cases at mu 0.1-0.4.
+  enum class AugmentedIntegrator { structured, cvode, lawson8 } augmented_integrator = AugmentedIntegrator::lawson8;
   double augmented_tolerance = 1e-7;
   bool verbose = false;
 };
