@@ -124,10 +124,12 @@ AugmentedHover solve_hover_full(const BladeModel& model, const Controls& control
 // Floquet analysis with the full linearization about a converged periodic response (y, H Fourier
 // series, H per station), structured: the transition matrix of the 2m + 2ns states from a
 // trigonometric table of the blocks (opt.tabulate azimuths, 0: the model at every step), by
-// opt.augmented_integrator: `structured` (default) Lawson RK4 with A0 = the constant 2 x 2 blocks of
+// opt.augmented_integrator: `lawson8` (default) or `structured` Lawson RK4 with A0 = the constant 2 x 2 blocks of
 // 4.21 and the psi-averaged structural block [0 I; mean Kq] exact and N(psi) = A(psi) - A0 applied
 // blockwise (augmented_apply_coupling), error-controlled by Richardson extrapolation
-// (floquet_integrator.hpp, opt.augmented_tolerance); `cvode` CVODE Adams with the right-hand side
+// (floquet_integrator.hpp, opt.augmented_tolerance); `lawson8` is the Lawson form of DOP853 on the
+// same split, step-doubling controlled (monodromy_lawson8; apply_exp_A0 caches exp(A0 tau) for every tau
+// it is called with); `cvode` CVODE Adams with the right-hand side
 // augmented_apply at the tolerance rtol (the reference). Returns false with `failure` set when the
 // integration fails or does not reach its error bound, or when fewer than 2m structural exponents
 // are resolved (then after tightening the structured integrator's bound by 1e-3, twice at most:
@@ -139,8 +141,8 @@ struct AugmentedFloquet {
   // label_exponents: the physical branches of place_full_on_branches.
   std::vector<FloquetExponent> averaged;
   long model_evaluations = 0, rhs_evaluations = 0;
-  int steps = 0;                  // structured integrator: steps of the accepted (finer) pass
-  double error_estimate = 0.0;    // structured integrator: its Richardson estimate (relative)
+  int steps = 0;                  // structured integrators: steps of the accepted (finer) pass
+  double error_estimate = 0.0;    // structured integrators: their error estimate (relative)
   double time_s = 0.0;
   std::string failure;
   // false with this set: some structural multipliers are below the integration's resolution (after
