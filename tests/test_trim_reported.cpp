@@ -51,7 +51,7 @@ double reported_residual(const analysis::RotorAnalysis& rotor, double mu, const 
 }
 
 void check_case(const std::string& name, double mu, response::AeroModel aero,
-                trim::TrimAccelerator accelerator = trim::TrimAccelerator::reduced) {
+                trim::TrimAccelerator accelerator = trim::TrimAccelerator::harmonic_balance) {
   const analysis::RotorAnalysis rotor(load_case(case_path(name)));
   const Case& c = rotor.rotor_case();
   trim::FullTrimOptions o;
@@ -72,8 +72,8 @@ void check_case(const std::string& name, double mu, response::AeroModel aero,
 
 }  // namespace
 
-// The accelerator of the quasi-Newton trim (docs/trim.md, "The accelerator"): the reduced model (the
-// default) or the Newton trim with the harmonic-balance sensitivity on the same reported model.
+// The accelerator of the quasi-Newton trim (docs/trim.md, "The accelerator"): the Newton trim with the
+// harmonic-balance sensitivity on the same reported model (the default) or the reduced model.
 // Both converge the same quasilinearization residuals, so their trims differ by what the tolerance
 // allows: |du| <= ||J^-1|| (|F_a| + |F_b|), J the trim Jacobian, F the final residuals of each.
 TEST(TrimReported, AcceleratorsConvergeTheSameTrim) {
@@ -81,12 +81,12 @@ TEST(TrimReported, AcceleratorsConvergeTheSameTrim) {
   for (auto aero : {response::AeroModel::quasisteady, response::AeroModel::unsteady}) {
     trim::FullTrimOptions o;
     o.model.aero = aero;
-    o.accelerator = trim::TrimAccelerator::harmonic_balance;
+    EXPECT_EQ(o.accelerator, trim::TrimAccelerator::harmonic_balance);  // the default
     const auto a = rotor.full_trim(0.3, o);
     ASSERT_TRUE(a.converged) << a.failure;
     EXPECT_EQ(a.algorithm, trim::TrimAlgorithm::quasi_newton);
     EXPECT_EQ(a.accelerator, "newton-hb");
-    o.accelerator = trim::TrimAccelerator::reduced;  // the default
+    o.accelerator = trim::TrimAccelerator::reduced;
     const auto b = rotor.full_trim(0.3, o);
     ASSERT_TRUE(b.converged) << b.failure;
     EXPECT_EQ(b.accelerator, "reduced");

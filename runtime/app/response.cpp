@@ -46,7 +46,7 @@ struct SimOptions {
   std::string trim_model = "reported";  // reported | reduced (the full trim's model, docs/trim.md)
   std::string hub_quadrature = "eom";  // eom (the stations of the equations of motion) | report16
   std::string solver = "quasilinearization";  // | harmonic-balance (docs/response.md)
-  std::string trim_accelerator = "reduced";   // | harmonic-balance (the quasi-Newton trim's, docs/trim.md)
+  std::string trim_accelerator = "harmonic-balance";  // | reduced (the quasi-Newton trim's, docs/trim.md)
 };
 
 void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
@@ -78,9 +78,9 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
                 "2-element, 4-mode, 2-harmonic trim model of section 3.3.3.3)")
       ->check(CLI::IsMember({"reported", "reduced"}));
   s->add_option("--trim-accelerator", o.trim_accelerator,
-                "reduced (default: the reduced model's Powell trim starts the quasi-Newton full trim) | "
-                "harmonic-balance (the Newton trim with the harmonic-balance sensitivity on the reported model "
-                "starts it: 2-3x faster, docs/trim.md)")
+                "harmonic-balance (default: the Newton trim with the harmonic-balance sensitivity on the reported "
+                "model starts the quasi-Newton full trim, docs/trim.md) | reduced (the reduced model's Powell "
+                "trim starts it: 2-3x slower)")
       ->check(CLI::IsMember({"reduced", "harmonic-balance"}));
   s->add_option("--lambda", o.lambda, "inflow ratio, with --theta0-deg (default: momentum theory sqrt(C_W/2) in hover)");
   s->add_flag("--verbose", o.verbose, "progress on stderr");
@@ -144,7 +144,6 @@ response::ModelOptions model_options(const SimOptions& o) {
 struct TrimOutcome {
   std::string method;
   analysis::TrimSolution t;
-  bool show_accelerator = false;  // --trim-accelerator harmonic-balance given
 };
 
 // The response options of the reported forward-flight response (and of the full trim's reported model).
@@ -168,8 +167,8 @@ TrimOutcome run_trim(const analysis::RotorAnalysis& rotor, double mu, const SimO
   trim::FullTrimOptions fo;
   fo.model = model_options(o);
   fo.trim_model = o.trim_model == "reduced" ? trim::TrimModel::reduced : trim::TrimModel::reported;
-  fo.accelerator = o.trim_accelerator == "harmonic-balance" ? trim::TrimAccelerator::harmonic_balance
-                                                             : trim::TrimAccelerator::reduced;
+  fo.accelerator = o.trim_accelerator == "reduced" ? trim::TrimAccelerator::reduced
+                                                    : trim::TrimAccelerator::harmonic_balance;
   // The typical-section model needs a time history; the trim uses the unsteady model (labelled, and
   // its residuals are not checked against the reported typical-section response).
   const bool typical = fo.model.aero == response::AeroModel::typical_section;
@@ -181,7 +180,6 @@ TrimOutcome run_trim(const analysis::RotorAnalysis& rotor, double mu, const SimO
   const analysis::TrimMethod m =
       hover ? analysis::TrimMethod::hover : o.trim == "full" ? analysis::TrimMethod::full : analysis::TrimMethod::flap;
   TrimOutcome t{analysis::to_string(m), rotor.trim(m, mu, fo)};
-  t.show_accelerator = fo.accelerator == trim::TrimAccelerator::harmonic_balance;
   if (hover && fo.trim_model == trim::TrimModel::reduced) t.method = "hover (full trim at mu = 0)";
   if (typical) {
     t.t.trims_reported = false;
@@ -199,8 +197,7 @@ nlohmann::ordered_json trim_json(const TrimOutcome& o, double mu) {
       {"response_evaluations", t.evaluations}, {"accelerator_evaluations", t.accelerator_evaluations},
       {"algorithm", t.algorithm}};
   if (t.algorithm == "newton-hb") j["newton_iterations"] = t.newton_iterations;
-  // With --trim-accelerator harmonic-balance only (the default trim's JSON keeps its keys).
-  if (o.show_accelerator) j["accelerator"] = t.accelerator;
+  if (!t.accelerator.empty()) j["accelerator"] = t.accelerator;  // the full quasi-Newton trim's
   // Only when the trim from momentum theory failed and continuation in mu reached it (docs/trim.md).
   if (!t.continuation.empty()) j["continuation_mu"] = t.continuation;
   return j;
@@ -605,9 +602,9 @@ void register_response(CLI::App& app, Action& action) {
                 "(the report's trim model of section 3.3.3.3)")
       ->check(CLI::IsMember({"reported", "reduced"}));
   t->add_option("--trim-accelerator", to->trim_accelerator,
-                "reduced (default: the reduced model's Powell trim starts the quasi-Newton full trim) | "
-                "harmonic-balance (the Newton trim with the harmonic-balance sensitivity on the reported model "
-                "starts it: 2-3x faster, docs/trim.md)")
+                "harmonic-balance (default: the Newton trim with the harmonic-balance sensitivity on the reported "
+                "model starts the quasi-Newton full trim, docs/trim.md) | reduced (the reduced model's Powell "
+                "trim starts it: 2-3x slower)")
       ->check(CLI::IsMember({"reduced", "harmonic-balance"}));
   t->add_option("--solver", to->solver,
                  "periodic solver of the full trim's responses: quasilinearization (default; accelerator + Broyden trim) | "

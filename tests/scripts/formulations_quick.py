@@ -67,8 +67,12 @@ def main():
         if len(c["Z_ratio"]) != 6 or not c["settled"] or not c["final_ratio"] < 1e-3:
             fail(f"{f}: closed loop did not settle below 1e-3: Z_ratio {c['Z_ratio']}, last step {c['last_step_relative']}")
     case = os.path.join(src, "cases", "soft_inplane.toml")
+    # The study's closed loop sets the Kalman variances in the report's units (noise_in_report_units),
+    # which is `--noise-scale auto`; hhcsim hhc's default is 1 (units of Z^2). The deterministic loop is
+    # scale-invariant only in exact arithmetic, so the same configuration is compared.
     q = subprocess.run([hhcsim, "hhc", case, "--mu", "0.3", "--aero", "quasisteady", "--controller", "deterministic",
-                        "--mode", "global", "--iterations", "5", "--json"], stdout=subprocess.PIPE, text=True)
+                        "--mode", "global", "--iterations", "5", "--noise-scale", "auto", "--json"],
+                       stdout=subprocess.PIPE, text=True)
     if q.returncode != 0:
         fail(f"hhcsim hhc exited {q.returncode}")
     its = json.loads(q.stdout)["iterations"]

@@ -56,12 +56,11 @@ const char* to_string(TrimAlgorithm a);
 
 // The accelerator of the quasi-Newton trim (docs/trim.md, "Trim algorithms"): its solution starts the
 // Broyden iteration on the reported model and its trim Jacobian is the first Broyden matrix.
-//  - reduced (default): Powell on the reduced model of section 3.3.3.3 with the lowest lag, flap and
-//    torsion modes;
-//  - harmonic_balance: the newton_hb trim of the same reported model with harmonic-balance responses
-//    (the reduced accelerator instead when it is not available -- typical-section aerodynamics -- or
-//    does not converge). Not the default: docs/trim.md, "The accelerator", says why.
-enum class TrimAccelerator { reduced, harmonic_balance };
+//  - harmonic_balance (default): the newton_hb trim of the same reported model with harmonic-balance
+//    responses (the reduced accelerator instead when it is not available -- typical-section
+//    aerodynamics -- or does not converge);
+//  - reduced: Powell on the reduced model of section 3.3.3.3 with the lowest lag, flap and torsion modes.
+enum class TrimAccelerator { harmonic_balance, reduced };
 
 struct FullTrimOptions {
   response::ModelOptions model;  // aerodynamics and loads of the trim model (= the reported model's)
@@ -83,7 +82,7 @@ struct FullTrimOptions {
   // are those of the trim to ~1e-9.
   double inner_tolerance = 1e-9;
   TrimAlgorithm algorithm = TrimAlgorithm::automatic;  // reported-model trim only
-  TrimAccelerator accelerator = TrimAccelerator::reduced;  // quasi_newton only
+  TrimAccelerator accelerator = TrimAccelerator::harmonic_balance;  // quasi_newton only
   // newton_hb: azimuths of the hub loads in the directional differences of the trim Jacobian
   // (rounded up to a multiple of N_b; 0: the reported quadrature). Only the Jacobian: every residual
   // that decides a step or convergence uses the reported quadrature (docs/trim.md).
