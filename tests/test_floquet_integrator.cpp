@@ -65,7 +65,7 @@ struct Periodic {
     const Eigen::MatrixXd P = (S * std::sin(psi)).exp(), Pi = (-S * std::sin(psi)).exp();
     return S * std::cos(psi) + P * B * Pi;
   }
-  SplitPeriodicSystem system() const {
+  SplitPeriodicSystem split_system() const {
     SplitPeriodicSystem s;
     s.n = 6;
     s.apply_N = [this](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) { Y = (A(psi) - sp.A0) * X; };
@@ -115,7 +115,7 @@ TEST(FloquetIntegrator, Lawson8OrderOnAConstantSystem) {
 // P(2N) and the returned extrapolation.
 TEST(FloquetIntegrator, Lawson8OrderOnAPeriodicSystem) {
   const Periodic p;
-  const SplitPeriodicSystem s = p.system();
+  const SplitPeriodicSystem s = p.split_system();
   const Eigen::MatrixXd ref = p.monodromy();
   double prev = 0.0;
   for (int N : {32, 64, 128, 256}) {
@@ -140,7 +140,7 @@ TEST(FloquetIntegrator, Lawson8OrderOnAPeriodicSystem) {
 // first pair whose estimate is below its tolerance, and the estimate bounds the actual error.
 TEST(FloquetIntegrator, Lawson8StepCountFromErrorEstimate) {
   const Periodic p;
-  const SplitPeriodicSystem s = p.system();
+  const SplitPeriodicSystem s = p.split_system();
   const Eigen::MatrixXd ref = p.monodromy();
   MonodromyOptions loose, tight;
   loose.initial_steps = tight.initial_steps = 8;
@@ -165,7 +165,7 @@ TEST(FloquetIntegrator, Lawson8StepCountFromErrorEstimate) {
 // extrapolation is within its estimate, and Lawson-DOP853 reaches the same tolerance in far fewer steps.
 TEST(FloquetIntegrator, Lawson4AndLawson8AgreeOnAPeriodicSystem) {
   const Periodic p;
-  const SplitPeriodicSystem s = p.system();
+  const SplitPeriodicSystem s = p.split_system();
   const Eigen::MatrixXd ref = p.monodromy();
   MonodromyOptions o;
   o.tolerance = 1e-9;

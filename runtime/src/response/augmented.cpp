@@ -19,6 +19,7 @@
 #include <limits>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 #include <numeric>
 #include <stdexcept>
 
@@ -428,9 +429,10 @@ struct FloquetData {
   }
   // The cache filled for every azimuth of `psi` not in it yet, by one matrix product.
   void prefetch(const std::vector<double>& psi) {
-    std::vector<double> miss;
+    std::vector<double> miss;  // in the order of `psi` (a GEMM column's bits can depend on its position)
+    std::unordered_set<double> seen;
     for (double p : psi)
-      if (cache.find(p) == cache.end() && std::find(miss.begin(), miss.end(), p) == miss.end()) miss.push_back(p);
+      if (cache.find(p) == cache.end() && seen.insert(p).second) miss.push_back(p);
     if (miss.empty()) return;
     const int nh = (table_n - 1) / 2;
     Eigen::MatrixXd T(2 * nh + 1, static_cast<Eigen::Index>(miss.size()));
