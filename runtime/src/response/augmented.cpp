@@ -411,19 +411,26 @@ struct FloquetData {
     }
     if (psi == cur_psi) return;  // the same azimuth again (the structured integrator's stages)
     cur_psi = psi;
-    const Eigen::VectorXd* v = &packed_at;
+    const double* v = nullptr;
     if (cache_points) {
       // The structured integrator's passes (N, 2N, 4N, ... steps) meet the same azimuths again: an
       // azimuth already interpolated (the same double) is taken from the cache, bit for bit.
       const auto it = cache.find(psi);
-      if (it != cache.end()) v = &it->second;
-      else v = &(cache[psi] = interpolate(psi));
+      if (it != cache.end()) v = column(it->second);
+      else {
+        const Eigen::Index k = append(1);
+        cache.emplace(psi, k);
+        interpolate(psi, column(k));
+        v = column(k);
+      }
     } else {
-      packed_at = interpolate(psi);
+      packed_at.resize(packed.rows());
+      interpolate(psi, packed_at.data());
+      v = packed_at.data();
     }
     Eigen::Index o = 0;
     for (Eigen::MatrixXd* M : {&cur.Kq, &cur.P, &cur.Gq, &cur.Qydd}) {
-      Eigen::Map<Eigen::VectorXd>(M->data(), M->size()) = v->segment(o, M->size());
+      Eigen::Map<Eigen::VectorXd>(M->data(), M->size()) = Eigen::Map<const Eigen::VectorXd>(v + o, M->size());
       o += M->size();
     }
   }
@@ -442,21 +449,37 @@ struct FloquetData {
       T(0, c) = 1.0;
       for (int h = 1; h <= nh; ++h) T(2 * h - 1, c) = std::cos(h * p), T(2 * h, c) = std::sin(h * p);
     }
-    const Eigen::MatrixXd R = packed * T;
-    for (std::size_t j = 0; j < miss.size(); ++j) cache.emplace(miss[j], R.col(static_cast<Eigen::Index>(j)));
+    const Eigen::Index k0 = append(static_cast<Eigen::Index>(miss.size()));
+    Eigen::Map<Eigen::MatrixXd>(column(k0), packed.rows(), T.cols()).noalias() = packed * T;
+    for (std::size_t j = 0; j < miss.size(); ++j) cache.emplace(miss[j], k0 + static_cast<Eigen::Index>(j));
   }
-  // The packed blocks at psi from the table.
-  Eigen::VectorXd interpolate(double psi) {
+  // The packed blocks at psi from the table, into out (packed.rows() entries).
+  void interpolate(double psi, double* out) {
     const int nh = (table_n - 1) / 2;
     trig.resize(2 * nh + 1);
     trig(0) = 1.0;
     for (int h = 1; h <= nh; ++h) trig(2 * h - 1) = std::cos(h * psi), trig(2 * h) = std::sin(h * psi);
-    Eigen::VectorXd r;
-    r.noalias() = packed * trig;
-    return r;
+    Eigen::Map<Eigen::VectorXd>(out, packed.rows()).noalias() = packed * trig;
   }
+  // The interpolated blocks are columns of one contiguous store (packed.rows() doubles each), kept per
+  // thread across analyses: no allocation per azimuth and no fresh pages per analysis.
+  static std::vector<double>& store() {
+    thread_local std::vector<double> s;
+    return s;
+  }
+  double* column(Eigen::Index k) { return store().data() + k * packed.rows(); }
+  // Room for `count` more columns; the index of the first.
+  Eigen::Index append(Eigen::Index count) {
+    std::vector<double>& s = store();
+    const auto need = static_cast<std::size_t>((stored + count) * packed.rows());
+    if (s.size() < need) s.resize(std::max(need, 2 * s.size()));
+    const Eigen::Index k = stored;
+    stored += count;
+    return k;
+  }
+  Eigen::Index stored = 0;
   bool cache_points = false;  // the structured integrator only (CVODE's azimuths do not repeat)
-  std::unordered_map<double, Eigen::VectorXd> cache;
+  std::unordered_map<double, Eigen::Index> cache;  // azimuth -> column of store()
 };
 
 int floquet_rhs(sunrealtype t, N_Vector Z, N_Vector Zd, void* user) {
