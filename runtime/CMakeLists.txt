@@ -5,7 +5,7 @@
 # Module targets (docs/architecture.md "Module targets"): each module is a target hhc_<module>
 # built from src/<module>/ whose public headers are include/hhc/<module>/ (hhc/case.hpp and
 # hhc/constants.hpp for the two bottom modules). The ladder, each line depending on the lines above:
-#   hhc_base                                  hhc/constants.hpp (header only)
+#   hhc_base                                  hhc/constants.hpp, hhc/parallel.hpp (header only)
 #   hhc_case (base)          hhc_control (base)
 #   hhc_structure (case)
 #   hhc_response (structure, control, hhc_kernels)
@@ -63,7 +63,7 @@ function(hhc_module name)
 endfunction()
 
 set(HHC_SUNDIALS SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
-hhc_module(base HEADERS constants.hpp)
+hhc_module(base HEADERS constants.hpp parallel.hpp LIBS Threads::Threads)
 hhc_module(case HEADERS case.hpp DEPENDS base PRIVATE_LIBS tomlplusplus::tomlplusplus fmt::fmt)
 hhc_module(control DEPENDS base LIBS Eigen3::Eigen)
 hhc_module(structure DEPENDS case LIBS Eigen3::Eigen PRIVATE_LIBS fmt::fmt)

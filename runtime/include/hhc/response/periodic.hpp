@@ -59,6 +59,11 @@ struct ResponseOptions {
   // (floquet_integrator.hpp): fewer products N X than Lawson RK4 on the six cases at mu 0.1-0.4.
   enum class AugmentedIntegrator { structured, cvode, lawson8 } augmented_integrator = AugmentedIntegrator::lawson8;
   double augmented_tolerance = 1e-7;
+  // Threads inside one analysis (hhc/parallel.hpp): the independent model evaluations and column
+  // blocks of the solvers, the Floquet analyses and the hub loads. The results are bitwise those of
+  // one thread for every count (tests/test_parallel.cpp); 1 = serial (the library's default, and the
+  // setting inside the jobs of `hhcsim run --jobs N > 1`; the CLI's default is the machine's cores).
+  int threads = 1;
   bool verbose = false;
 };
 
