@@ -142,6 +142,7 @@ ResponseSolution RotorAnalysis::response(const response::Controls& controls, con
                                          response::Linearization linearization) const {
   ResponseSolution s;
   s.controls = controls;
+  s.threads = options.threads;
   s.modal = this->model(controls.theta0, model);
   const bool full = linearization == response::Linearization::full && response::has_aerodynamic_states(model.aero);
   response::ResponseOptions ro = options;
@@ -196,7 +197,9 @@ StabilitySolution RotorAnalysis::stability(const ResponseSolution& s, const resp
 }
 
 hubloads::HubLoads RotorAnalysis::hub_loads(const ResponseSolution& s, HubQuadrature q,
-                                            const hubloads::HubLoadOptions& options) const {
+                                            const hubloads::HubLoadOptions& given) const {
+  hubloads::HubLoadOptions options = given;
+  if (options.threads <= 0) options.threads = s.threads;  // as the response
   if (q == HubQuadrature::eom) return hubloads::compute_hub_loads(case_, *s.modal.model, s.controls, s.result, options);
   response::ModelOptions mh = s.modal.model->options();
   mh.span_gauss_points = 16;  // Eqn 5.45 as printed

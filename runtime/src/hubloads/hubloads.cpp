@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "hhc/constants.hpp"
+#include "hhc/parallel.hpp"
 #include "hhc/response/unsteady.hpp"
 
 namespace hhc::hubloads {
@@ -56,21 +57,24 @@ Harmonics analyze(const std::vector<double>& f, int nb, const TrigTable& t) {
 }  // namespace
 
 response::FourierSeries hub_station_h(const response::BladeModel& m, const response::Controls& c,
-                                      const response::ResponseResult& r) {
+                                      const response::ResponseResult& r, int threads) {
   if (m.options().aero != response::AeroModel::unsteady) return {};
   // The downwash at the hub model's stations from the converged response (Q does not depend on H),
   // then the augmented-state filter of Eqns 4.56-4.66 at each station.
   const int nh = r.y.harmonics(), N = std::max(48, 4 * nh + 4);
   const int ns = static_cast<int>(m.stations().size());
   Eigen::MatrixXd samples(ns, N);
-  response::Evaluation ev;
-  Eigen::VectorXd y, yd, ydd;
-  for (int j = 0; j < N; ++j) {
-    const double psi = 2 * kPi * j / N;
-    r.y.eval(psi, &y, &yd, &ydd);
-    m.evaluate_downwash(y, yd, ydd, psi, c, {}, ev);  // Q only: bitwise that of the residual evaluation
-    for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
-  }
+  // Independent evaluations, each azimuth into its own column (on `threads` threads).
+  parallel_ranges(threads, N, [&](int begin, int end) {
+    response::Evaluation ev;
+    Eigen::VectorXd y, yd, ydd;
+    for (int j = begin; j < end; ++j) {
+      const double psi = 2 * kPi * j / N;
+      r.y.eval(psi, &y, &yd, &ydd);
+      m.evaluate_downwash(y, yd, ydd, psi, c, {}, ev);  // Q only: bitwise that of the residual evaluation
+      for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
+    }
+  });
   Eigen::VectorXd k(ns);
   for (int s = 0; s < ns; ++s) k(s) = (m.stations()[static_cast<std::size_t>(s)].x0 + m.e1()) / m.bR();
   return response::h_from_q(response::fourier_fit(samples, nh), k);
@@ -159,15 +163,20 @@ HubLoads compute_hub_loads(const Case& c, const response::BladeModel& m, const r
   const int nb = c.rotor.blades;
   int N = o.azimuth_points > 0 ? o.azimuth_points : 36 * nb;
   N = ((N + nb - 1) / nb) * nb;
-  const response::FourierSeries Hhub = hub_station_h(m, ctl, r);
-  // One blade's root loads about the center of rotation and about the root offset, rotating frame.
+  const int threads = std::max(o.threads, 1);
+  const response::FourierSeries Hhub = hub_station_h(m, ctl, r, threads);
+  // One blade's root loads about the center of rotation and about the root offset, rotating frame:
+  // independent azimuths, each into its own slot (on `threads` threads); the blade sums and the
+  // harmonic analysis below run afterwards in the serial order.
   std::vector<std::array<double, 6>> B(static_cast<std::size_t>(N)), Broot(static_cast<std::size_t>(N));
-  RootScratch w;
-  for (int j = 0; j < N; ++j) {
-    const double psi = 2 * kPi * j / N;
-    B[static_cast<std::size_t>(j)] = root_loads(m, ctl, r, Hhub, psi, false, w);
-    Broot[static_cast<std::size_t>(j)] = about_offset(B[static_cast<std::size_t>(j)], m.e1());
-  }
+  parallel_ranges(threads, N, [&](int begin, int end) {
+    RootScratch w;
+    for (int j = begin; j < end; ++j) {
+      const double psi = 2 * kPi * j / N;
+      B[static_cast<std::size_t>(j)] = root_loads(m, ctl, r, Hhub, psi, false, w);
+      Broot[static_cast<std::size_t>(j)] = about_offset(B[static_cast<std::size_t>(j)], m.e1());
+    }
+  });
   // 5.46-5.53 per blade, 5.54: sum over the blades at psi_i = psi + 2 pi (i - 1) / N_b.
   std::array<std::vector<double>, 6> hub;
   for (auto& h : hub) h.assign(static_cast<std::size_t>(N), 0.0);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hhc/parallel.hpp"
 #include "hhc/response/floquet_integrator.hpp"
 #include "hhc/response/unsteady.hpp"
 
@@ -100,33 +101,38 @@ struct Collocation {
   Eigen::MatrixXd Rs, Qs, Mj, Hstar;
   std::vector<Eigen::MatrixXd> Ry, Ryd, Rydd, RH, Qy, Qyd, Qydd;
   std::vector<Eigen::MatrixXd> dH;  // dH/dY at each azimuth, per H row (N x nx), from the last jacobian()
-  Evaluation ev;
-  ParameterJacobians pj;
-  Eigen::VectorXd y, yd, ydd;
-  std::vector<double> Hv;
   long evaluations = 0;
+  int threads = 1;  // of the collocation azimuths' evaluations (ResponseOptions::threads)
 
-  // One pass over the collocation azimuths at Y with the H samples Hold.
+  // One pass over the collocation azimuths at Y with the H samples Hold. The N evaluations are
+  // independent: on `threads` threads (hhc/parallel.hpp), each azimuth writing only its own column
+  // and slots, with the same arithmetic as one thread.
   void pass(const Eigen::MatrixXd& Y, const Eigen::MatrixXd& Hold, const Controls& controls, bool jac) {
-    for (int j = 0; j < N; ++j) {
-      const double psi = 2 * M_PI * j / N;
-      y.noalias() = Y * B.E.col(j);
-      yd.noalias() = Y * B.E1.col(j);
-      ydd.noalias() = Y * B.E2.col(j);
-      Hv.assign(Hold.col(j).data(), Hold.col(j).data() + nH);
-      model.evaluate(y, yd, ydd, psi, controls, Hv, jac, ev, 0.0, jac ? &pj : nullptr);
-      ++evaluations;
-      Rs.col(j) = ev.R;
-      for (int s = 0; s < ns; ++s) Qs(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
-      if (!jac) continue;
-      Ry[static_cast<std::size_t>(j)] = ev.R_y;
-      Ryd[static_cast<std::size_t>(j)] = ev.R_yd;
-      Rydd[static_cast<std::size_t>(j)] = ev.R_ydd;
-      RH[static_cast<std::size_t>(j)] = unsteady ? pj.R_H : ts_model ? pj.R_TS : Eigen::MatrixXd();
-      Qy[static_cast<std::size_t>(j)] = pj.Q_y;
-      Qyd[static_cast<std::size_t>(j)] = pj.Q_yd;
-      Qydd[static_cast<std::size_t>(j)] = pj.Q_ydd;
-    }
+    parallel_ranges(threads, N, [&](int begin, int end) {
+      Evaluation ev;
+      ParameterJacobians pj;
+      Eigen::VectorXd y, yd, ydd;
+      std::vector<double> Hv;
+      for (int j = begin; j < end; ++j) {
+        const double psi = 2 * M_PI * j / N;
+        y.noalias() = Y * B.E.col(j);
+        yd.noalias() = Y * B.E1.col(j);
+        ydd.noalias() = Y * B.E2.col(j);
+        Hv.assign(Hold.col(j).data(), Hold.col(j).data() + nH);
+        model.evaluate(y, yd, ydd, psi, controls, Hv, jac, ev, 0.0, jac ? &pj : nullptr);
+        Rs.col(j) = ev.R;
+        for (int s = 0; s < ns; ++s) Qs(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
+        if (!jac) continue;
+        Ry[static_cast<std::size_t>(j)] = ev.R_y;
+        Ryd[static_cast<std::size_t>(j)] = ev.R_yd;
+        Rydd[static_cast<std::size_t>(j)] = ev.R_ydd;
+        RH[static_cast<std::size_t>(j)] = unsteady ? pj.R_H : ts_model ? pj.R_TS : Eigen::MatrixXd();
+        Qy[static_cast<std::size_t>(j)] = pj.Q_y;
+        Qyd[static_cast<std::size_t>(j)] = pj.Q_yd;
+        Qydd[static_cast<std::size_t>(j)] = pj.Q_ydd;
+      }
+    });
+    evaluations += N;
   }
   // H samples implied by the Q samples of the last pass (into Hstar).
   void implied_h() {
@@ -185,6 +191,7 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
     return res;
   }
   detail::Collocation col(model, nh, N);
+  col.threads = opt.threads;
   const Basis& B = col.B;
   const bool unsteady = col.unsteady, ts_model = col.ts_model;
   const int ns = col.ns, ts = col.ts, nH = col.nH;
@@ -346,12 +353,14 @@ ResponseResult solve_harmonic_balance(const BladeModel& model, const Controls& c
   return res;
 }
 
-HarmonicBalanceEquations::HarmonicBalanceEquations(const BladeModel& model, int harmonics, int collocation) {
+HarmonicBalanceEquations::HarmonicBalanceEquations(const BladeModel& model, int harmonics, int collocation,
+                                                   int threads) {
   const int N = collocation > 0 ? collocation : default_collocation_points(harmonics);
   if (N <= 2 * harmonics) throw std::invalid_argument("harmonic balance needs more than 2 NH collocation azimuths");
   if (model.options().aero == AeroModel::typical_section && model.options().aerodynamics)
     throw std::invalid_argument("HarmonicBalanceEquations: the typical-section model is not supported");
   col_ = std::make_unique<detail::Collocation>(model, harmonics, N);
+  col_->threads = threads;
 }
 
 HarmonicBalanceEquations::~HarmonicBalanceEquations() = default;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "hhc/constants.hpp"
+#include "hhc/parallel.hpp"
 #include "hhc/response/cvode.hpp"
 #include "hhc/response/floquet_integrator.hpp"
 #include "hhc/response/harmonic_balance.hpp"
@@ -159,10 +160,13 @@ bool frozen_floquet(const BladeModel& model, const Controls& c, const FourierSer
                     FrozenFloquet& out) {
   const int NT = std::max(opt.tabulate, 4 * y.harmonics() + 1) | 1;
   std::vector<Eigen::MatrixXd> samples(static_cast<std::size_t>(NT));
-  Eigen::VectorXd f;
   const auto t0 = std::chrono::steady_clock::now();
-  for (int j = 0; j < NT; ++j)
-    linearize(model, c, y, H, H_TS, 2 * kPi * j / NT, opt.jacobian, opt.fd_step, samples[static_cast<std::size_t>(j)], f);
+  // Independent linearizations, each into its own slot (on opt.threads threads; hhc/parallel.hpp).
+  parallel_ranges(opt.threads, NT, [&](int begin, int end) {
+    Eigen::VectorXd f;
+    for (int j = begin; j < end; ++j)
+      linearize(model, c, y, H, H_TS, 2 * kPi * j / NT, opt.jacobian, opt.fd_step, samples[static_cast<std::size_t>(j)], f);
+  });
   out.linearizations = NT;
   out.time_linearize_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const PeriodicMatrix Bt = PeriodicMatrix::from_samples(samples);
@@ -193,6 +197,7 @@ struct OdeData {
   double fd_step;
   double h_predictor;
   int n;
+  int threads;  // of the table's linearizations (ResponseOptions::threads)
   long rhs = 0;
   double jac_time = 0.0;
   Eigen::MatrixXd B;
@@ -200,20 +205,33 @@ struct OdeData {
   // Trigonometric table of [B f] (n x (n + 1)) over one period: columns a0, a1, b1, a2, b2, ...
   int table_n = 0;
   std::vector<Eigen::MatrixXd> table;
+  std::vector<Eigen::MatrixXd> slots;  // [B f] at each tabulated azimuth
 
   void build_table(int N) {
     table_n = N;
     const int nh = (N - 1) / 2;
     table.assign(static_cast<std::size_t>(2 * nh + 1), Eigen::MatrixXd::Zero(n, n + 1));
-    Eigen::MatrixXd Bf(n, n + 1);
+    // The N linearizations are independent: on `threads` threads, each azimuth into its own slot
+    // [B f]; the Fourier sums below run afterwards in the serial order (the same bits for any count).
+    slots.resize(static_cast<std::size_t>(N));
+    const auto t0 = Clock::now();
+    parallel_ranges(threads, N, [&](int begin, int end) {
+      Eigen::MatrixXd Bj;
+      Eigen::VectorXd fj;
+      for (int j = begin; j < end; ++j) {
+        const double psi = 2 * kPi * j / N;
+        linearize(*model, *controls, *y, H, H_TS, psi, mode, fd_step, Bj, fj, h_predictor);
+        Eigen::MatrixXd& Bf = slots[static_cast<std::size_t>(j)];
+        Bf.resize(n, n + 1);
+        Bf.leftCols(n) = Bj;
+        Bf.col(n) = fj;
+      }
+    });
+    jac_time += seconds(t0);
+    rhs += N;
     for (int j = 0; j < N; ++j) {
       const double psi = 2 * kPi * j / N;
-      const auto t0 = Clock::now();
-      linearize(*model, *controls, *y, H, H_TS, psi, mode, fd_step, B, f, h_predictor);
-      jac_time += seconds(t0);
-      ++rhs;
-      Bf.leftCols(n) = B;
-      Bf.col(n) = f;
+      const Eigen::MatrixXd& Bf = slots[static_cast<std::size_t>(j)];
       table[0] += Bf / N;
       for (int h = 1; h <= nh; ++h) {
         table[static_cast<std::size_t>(2 * h - 1)] += Bf * (2.0 * std::cos(h * psi) / N);
@@ -254,18 +272,21 @@ int rhs(double t, const double* Z, double* Zd, void* user) {
 
 // Sample the downwash of iterate y at N azimuths: per-station Q (rows) and its Fourier series.
 void downwash(const BladeModel& model, const Controls& c, const FourierSeries& y, const FourierSeries* H,
-              const FourierSeries* H_TS, int N, int nh, FourierSeries& Q, double h_predictor) {
+              const FourierSeries* H_TS, int N, int nh, FourierSeries& Q, double h_predictor, int threads) {
   const int ns = static_cast<int>(model.stations().size());
   Eigen::MatrixXd samples(ns, N);
-  Evaluation ev;
-  Eigen::VectorXd a, ad, add;
-  for (int j = 0; j < N; ++j) {
-    const double psi = 2 * kPi * j / N;
-    y.eval(psi, &a, &ad, &add);
-    const auto Hv = model.options().aero == AeroModel::typical_section ? station_values(H_TS, psi) : station_values(H, psi);
-    model.evaluate(a, ad, add, psi, c, Hv, false, ev, h_predictor);
-    for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
-  }
+  // Independent evaluations, each azimuth into its own column (on `threads` threads).
+  parallel_ranges(threads, N, [&](int begin, int end) {
+    Evaluation ev;
+    Eigen::VectorXd a, ad, add;
+    for (int j = begin; j < end; ++j) {
+      const double psi = 2 * kPi * j / N;
+      y.eval(psi, &a, &ad, &add);
+      const auto Hv = model.options().aero == AeroModel::typical_section ? station_values(H_TS, psi) : station_values(H, psi);
+      model.evaluate(a, ad, add, psi, c, Hv, false, ev, h_predictor);
+      for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
+    }
+  });
   Q = fourier_fit(samples, nh);
 }
 
@@ -298,7 +319,7 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
   FourierSeries HQ;  // [H; Q_f]: the H predictor's inputs
   const bool predictor = model.options().aero == AeroModel::unsteady && opt.h_predictor != 0.0;
   OdeData data{&model, &controls, &res.y, predictor ? &HQ : &res.H, &res.H_TS, opt.jacobian, opt.fd_step,
-               predictor ? opt.h_predictor : 0.0, n, 0, 0.0, {}, {}, 0, {}};
+               predictor ? opt.h_predictor : 0.0, n, opt.threads, 0, 0.0, {}, {}, 0, {}, {}};
   AdamsIntegrator cv(static_cast<long>(n) * (n + 1), rhs, &data);
   auto reset_Z = [&]() {
     Eigen::Map<Eigen::MatrixXd> z(cv.state(), n, n + 1);
@@ -338,13 +359,13 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
   for (int it = 1; it <= opt.max_iterations; ++it) {
     // Augmented states from the previous iterate's downwash history (section 4.3.4).
     if (model.options().aero == AeroModel::unsteady) {
-      downwash(model, controls, res.y, data.H, &res.H_TS, N, nh, Qs, data.h_predictor);
+      downwash(model, controls, res.y, data.H, &res.H_TS, N, nh, Qs, data.h_predictor, opt.threads);
       res.H = h_from_q(Qs, kst);
       res.Q = Qs;
       HQ.c.resize(2 * ns, Qs.c.cols());
       HQ.c << res.H.c, Qs.c;
     } else if (model.options().aero == AeroModel::typical_section) {
-      downwash(model, controls, res.y, &res.H, &res.H_TS, N, nh, Qs, 0.0);
+      downwash(model, controls, res.y, &res.H, &res.H_TS, N, nh, Qs, 0.0, opt.threads);
       res.Q = Qs;
       FourierSeries qts{Qs.c.row(ts)};
       Eigen::VectorXd kk(1);
@@ -407,13 +428,16 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
   res.transition = Phi;
   if (res.converged && opt.floquet) {
     // Averaged system for the frequency branches.
-    Eigen::MatrixXd Bbar = Eigen::MatrixXd::Zero(n, n), B;
-    Eigen::VectorXd f;
+    Eigen::MatrixXd Bbar = Eigen::MatrixXd::Zero(n, n);
     const int NB = 16;
-    for (int j = 0; j < NB; ++j) {
-      linearize(model, controls, res.y, &res.H, &res.H_TS, 2 * kPi * j / NB, opt.jacobian, opt.fd_step, B, f);
-      Bbar += B / NB;
-    }
+    std::vector<Eigen::MatrixXd> Bs(static_cast<std::size_t>(NB));
+    parallel_ranges(opt.threads, NB, [&](int begin, int end) {
+      Eigen::VectorXd f;
+      for (int j = begin; j < end; ++j)
+        linearize(model, controls, res.y, &res.H, &res.H_TS, 2 * kPi * j / NB, opt.jacobian, opt.fd_step,
+                  Bs[static_cast<std::size_t>(j)], f);
+    });
+    for (int j = 0; j < NB; ++j) Bbar += Bs[static_cast<std::size_t>(j)] / NB;  // the serial order
     res.floquet = floquet_exponents(Phi, Bbar, labels, weights);
   }
   res.rhs_evaluations = data.rhs;

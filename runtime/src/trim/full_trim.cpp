@@ -102,6 +102,7 @@ struct Evaluator {
     have_warm = true;
     hubloads::HubLoadOptions ho;
     ho.azimuth_points = spec.hub_azimuth_points;
+    ho.threads = ro.threads;
     out = hubloads::compute_hub_loads(c, hub_modal.model ? *hub_modal.model : *modal.model, ctl, r, ho);
     last = std::move(r);
     last_loads = out;
@@ -310,6 +311,7 @@ struct HbTrim {
     r.y = response::FourierSeries{Y};
     hubloads::HubLoadOptions ho;
     ho.azimuth_points = azimuths >= 0 ? azimuths : rep.hub_azimuth_points;
+    ho.threads = ro.threads;
     const auto hl = hubloads::compute_hub_loads(c, p.hub_modal.model ? *p.hub_modal.model : *p.modal.model, controls(u), r, ho);
     if (out) *out = hl;
     const auto v = trim_residuals(c, mu, unpack(u), hl);
@@ -343,7 +345,7 @@ struct HbTrim {
     const double hub_before = res.time_hub_loads_s;
     const int m = rep.modes, nc = 2 * rep.harmonics + 1, nx = m * nc;
     const Eigen::MatrixXd& Y = p.r.y.c;
-    response::HarmonicBalanceEquations eq(*p.modal.model, rep.harmonics, ro.collocation);
+    response::HarmonicBalanceEquations eq(*p.modal.model, rep.harmonics, ro.collocation, ro.threads);
     Eigen::MatrixXd RY;
     const Eigen::MatrixXd R0 = eq.residual(Y, controls(p.u), &RY);
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(RY);
@@ -363,7 +365,7 @@ struct HbTrim {
         // displacement), T^T the virtual work back to p's coordinates.
         models(q);
         T = basis_map(*p.modal.modes, *q.modal.modes);
-        response::HarmonicBalanceEquations eqh(*q.modal.model, rep.harmonics, ro.collocation);
+        response::HarmonicBalanceEquations eqh(*q.modal.model, rep.harmonics, ro.collocation, ro.threads);
         Ru = (T.transpose() * eqh.residual(T * Y, controls(q.u)) - R0) / h;
       } else {
         q.modal = p.modal, q.hub_modal = p.hub_modal;

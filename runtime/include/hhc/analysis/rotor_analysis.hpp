@@ -74,6 +74,7 @@ struct ResponseSolution {
   // its transition matrix, the structural and the aerodynamic-state exponents.
   response::Linearization linearization = response::Linearization::frozen_H;
   response::AugmentedFloquet augmented;
+  int threads = 1;  // the response's ResponseOptions::threads (hub_loads' default thread count)
 };
 
 struct HoverSolution {
@@ -149,7 +150,7 @@ class RotorAnalysis final : public response::ModelSource {
   // Floquet integration fails.
   StabilitySolution stability(const ResponseSolution& s, const response::ResponseOptions& options,
                               response::Linearization linearization) const;
-  // Hub and root loads of a converged response (Chapter V).
+  // Hub and root loads of a converged response (Chapter V); options.threads 0 (the default): s.threads.
   hubloads::HubLoads hub_loads(const ResponseSolution& s, HubQuadrature q = HubQuadrature::eom,
                                const hubloads::HubLoadOptions& options = {}) const;
   // Hub loads of a converged hover equilibrium (the constant response; trim::hover_hub_loads).

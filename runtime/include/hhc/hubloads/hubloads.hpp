@@ -57,6 +57,10 @@ inline const char* root_name(int i) {
 struct HubLoadOptions {
   int azimuth_points = 0;  // 0: 36 per blade; rounded up to a multiple of N_b (exact blade sum)
   int harmonics = 5;       // NHR (section 5.5)
+  // The azimuths' model evaluations on this many threads (hhc/parallel.hpp; the same bits for every
+  // count). 0: compute_hub_loads runs serially; RotorAnalysis::hub_loads takes the thread count of
+  // the response it is given (ResponseOptions::threads).
+  int threads = 0;
 };
 
 // hub_model: the response's BladeModel (default: the loads are then integrated with the stations
@@ -66,9 +70,10 @@ struct HubLoadOptions {
 HubLoads compute_hub_loads(const Case& c, const response::BladeModel& hub_model, const response::Controls& controls,
                            const response::ResponseResult& r, const HubLoadOptions& o = {});
 
-// H at the hub model's stations (unsteady model), from the converged response's downwash.
+// H at the hub model's stations (unsteady model), from the converged response's downwash (its
+// evaluations on `threads` threads).
 response::FourierSeries hub_station_h(const response::BladeModel& hub_model, const response::Controls& controls,
-                                      const response::ResponseResult& r);
+                                      const response::ResponseResult& r, int threads = 1);
 
 // Rotating root loads (single blade, unconed rotating frame, about the center of rotation when
 // about_root_offset is false, about the root offset otherwise) at one azimuth, not normalized.

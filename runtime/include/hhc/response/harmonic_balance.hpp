@@ -43,7 +43,9 @@ int default_collocation_points(int harmonics);
 // function of Y here (std::invalid_argument).
 class HarmonicBalanceEquations {
  public:
-  HarmonicBalanceEquations(const BladeModel& model, int harmonics, int collocation = 0);
+  // threads: the collocation azimuths' evaluations on that many threads (hhc/parallel.hpp; the
+  // same bits for every count).
+  HarmonicBalanceEquations(const BladeModel& model, int harmonics, int collocation = 0, int threads = 1);
   ~HarmonicBalanceEquations();
   HarmonicBalanceEquations(const HarmonicBalanceEquations&) = delete;
   HarmonicBalanceEquations& operator=(const HarmonicBalanceEquations&) = delete;
