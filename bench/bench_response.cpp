@@ -133,7 +133,7 @@ void BM_ResponseFloquet_Analytic_NoTable(benchmark::State& s) { response_floquet
 // case, controls and harmonics; and the growth of both with modes (range 0), harmonics (range 1) and
 // finite elements (range 2). Counter `floor_ms`: the kernel work alone (model evaluations x the time
 // of one evaluation with Jacobians, measured in BM_Evaluate), filled by scripts reading the output.
-void solver_scaling(benchmark::State& state, response::PeriodicSolver solver) {
+void solver_scaling(benchmark::State& state, response::PeriodicSolver solver, int threads = 1) {
   const auto& f = fixture();
   const int modes = static_cast<int>(state.range(0)), nh = static_cast<int>(state.range(1)),
             elements = static_cast<int>(state.range(2));
@@ -144,6 +144,7 @@ void solver_scaling(benchmark::State& state, response::PeriodicSolver solver) {
   response::ResponseOptions ro;
   ro.harmonics = nh;
   ro.solver = solver;
+  ro.threads = threads;
   const auto& labels = mm.labels;
   int iterations = 0;
   long evaluations = 0;
@@ -159,6 +160,16 @@ void solver_scaling(benchmark::State& state, response::PeriodicSolver solver) {
 }
 void BM_Response_HarmonicBalance(benchmark::State& s) { solver_scaling(s, response::PeriodicSolver::harmonic_balance); }
 void BM_Response_Quasilinearization(benchmark::State& s) { solver_scaling(s, response::PeriodicSolver::quasilinearization); }
+// Threads inside one analysis (ResponseOptions::threads, docs/performance.md "Threads inside one
+// analysis"): {modes, harmonics, elements, threads}, timed by the wall clock (UseRealTime: the CPU
+// time of the calling thread alone would leave out the others); the results are bitwise those of
+// one thread (tests/test_parallel.cpp). Run pinned to as many CPUs as threads (taskset -c 0,1).
+void BM_Response_HarmonicBalanceThreads(benchmark::State& s) {
+  solver_scaling(s, response::PeriodicSolver::harmonic_balance, static_cast<int>(s.range(3)));
+}
+void BM_Response_QuasilinearizationThreads(benchmark::State& s) {
+  solver_scaling(s, response::PeriodicSolver::quasilinearization, static_cast<int>(s.range(3)));
+}
 
 // One model evaluation: arg 0 a residual only; 1 with the Jacobians and the parameter Jacobians (what a
 // collocation point of the harmonic balance and a full-linearization table point cost); 2 with the
@@ -250,6 +261,17 @@ void BM_HubLoads(benchmark::State& state) {
     benchmark::DoNotOptimize(h.CT);
   }
 }
+// The same on range(0) threads (HubLoadOptions::threads), wall clock.
+void BM_HubLoadsThreads(benchmark::State& state) {
+  const auto& f = fixture();
+  const auto s = f.rotor.response(f.ctl(), response::ModelOptions{}, response::ResponseOptions{});
+  hubloads::HubLoadOptions ho;
+  ho.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    auto h = f.rotor.hub_loads(s, analysis::HubQuadrature::eom, ho);
+    benchmark::DoNotOptimize(h.CT);
+  }
+}
 
 }  // namespace
 
@@ -279,4 +301,7 @@ HHC_SCALING(BM_Response_Quasilinearization);
 BENCHMARK(BM_Evaluate)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvaluateKernelsOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HubLoads)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Response_QuasilinearizationThreads)->Args({6, 5, 5, 1})->Args({6, 5, 5, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Response_HarmonicBalanceThreads)->Args({6, 5, 5, 1})->Args({6, 5, 5, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HubLoadsThreads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
