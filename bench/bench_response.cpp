@@ -126,6 +126,29 @@ void BM_ResponseFloquet_Full_Solver(benchmark::State& state) {
   state.counters["iterations"] = iterations;
   state.counters["floquet_steps"] = steps;
 }
+// The same with harmonic balance and ResponseOptions::threads = range(0) (wall time: the threads
+// run the column blocks of the full-linearization Floquet analysis, docs/performance.md).
+void BM_ResponseFloquet_Full_Threads(benchmark::State& state) {
+  const auto& f = fixture();
+  response::ModelOptions mo;
+  mo.aero = response::AeroModel::unsteady;
+  const auto mm = f.rotor.model(8 * kDeg, mo);
+  const response::BladeModel& model = *mm.model;
+  response::ResponseOptions ro;
+  ro.solver = response::PeriodicSolver::harmonic_balance;
+  ro.floquet = false;
+  ro.threads = static_cast<int>(state.range(0));
+  int steps = 0;
+  for (auto _ : state) {
+    auto r = response::solve_periodic(model, f.ctl(), ro, mm.labels);
+    response::AugmentedFloquet af;
+    if (!response::full_floquet(model, f.ctl(), ro, mm.labels, r, af))
+      state.SkipWithError(("response or full Floquet failed: " + r.failure).c_str());
+    steps = af.steps;
+    benchmark::DoNotOptimize(r.floquet.data());
+  }
+  state.counters["floquet_steps"] = steps;
+}
 void BM_ResponseFloquet_FD(benchmark::State& s) { response_floquet(s, response::JacobianMode::fd, 65); }
 void BM_ResponseFloquet_Analytic_NoTable(benchmark::State& s) { response_floquet(s, response::JacobianMode::analytic, 0); }
 
@@ -259,6 +282,7 @@ BENCHMARK(BM_ResponseFloquet_Full_GaussPerElement)->Arg(4)->Arg(8)->Arg(12)->Uni
 BENCHMARK(BM_ResponseFloquet_FrozenH_GaussPerElement)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ResponseFloquet_Full_Modes)->Arg(4)->Arg(6)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ResponseFloquet_Full_Solver)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_ResponseFloquet_Full_Threads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_FD)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ResponseFloquet_Analytic_NoTable)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 // {modes, harmonics, elements}: the point (6, 5, case's 5) first, then one parameter varied.

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <set>
 
@@ -457,4 +458,57 @@ TEST(Augmented, TypicalSectionFloquet) {
   EXPECT_GT(moved, 1e-3);
   std::cout << "  typical section full: structured vs CVODE " << worst << " per rev; largest shift from frozen " << moved
             << "; aerodynamic " << fast.aerodynamic[0].real << ", " << fast.aerodynamic[1].real << "\n";
+}
+
+// ResponseOptions::threads: the Lawson-DOP853 passes integrate column blocks of the transition matrix
+// on several threads (floquet_integrator.hpp). Each column's arithmetic is the same in any block, so
+// the transition matrix, the step counts and the exponents are bitwise those of one thread. Checked
+// where the pair is accepted at once (soft-in-plane mu 0.3) and where the step-count rule retries
+// (the case and mu with the most steps among these), and for thread counts that do and do not
+// divide the 92 columns into equal blocks.
+TEST(Augmented, ThreadedColumnBlocksAreBitwiseTheSerialAnalysis) {
+  struct Point {
+    const char* name;
+    double mu;
+  };
+  for (const Point pt : {Point{"soft_inplane", 0.3}, Point{"stiff_inplane", 0.4}, Point{"oh6a", 0.3}}) {
+    SCOPED_TRACE(std::string(pt.name) + " mu " + std::to_string(pt.mu));
+    const test_util::Setup s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/" + pt.name + ".toml", 8 * kDeg);
+    Controls c;
+    c.mu = pt.mu, c.theta0 = 8 * kDeg, c.theta1s = -4 * kDeg * pt.mu / 0.3, c.theta1c = 1 * kDeg * pt.mu / 0.3, c.lambda = 0.02;
+    const auto mm = s.rotor->model(c.theta0, ModelOptions{});
+    const BladeModel& model = *mm.model;
+    ResponseOptions ro;
+    ro.floquet = false;
+    ro.solver = PeriodicSolver::harmonic_balance;
+    const auto p = solve_periodic(model, c, ro, s.labels);
+    ASSERT_TRUE(p.converged) << p.failure;
+    AugmentedFloquet f1;
+    ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, ro, next_rtol(p, ro), s.labels, f1)) << f1.failure;
+    for (int threads : {2, 3, 7}) {
+      SCOPED_TRACE("threads " + std::to_string(threads));
+      ResponseOptions rt = ro;
+      rt.threads = threads;
+      AugmentedFloquet ft;
+      ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rt, next_rtol(p, rt), s.labels, ft)) << ft.failure;
+      EXPECT_EQ(f1.column_blocks, 1);
+      EXPECT_EQ(ft.column_blocks, threads);  // the threaded passes ran (92 columns: 7 blocks of multiples of 4 exist)
+      EXPECT_EQ(ft.steps, f1.steps);
+      EXPECT_EQ(ft.rhs_evaluations, f1.rhs_evaluations);
+      EXPECT_EQ(ft.error_estimate, f1.error_estimate);
+      ASSERT_EQ(ft.transition.rows(), f1.transition.rows());
+      ASSERT_EQ(ft.transition.cols(), f1.transition.cols());
+      long differ = 0;
+      for (Eigen::Index i = 0; i < f1.transition.size(); ++i)
+        if (std::memcmp(ft.transition.data() + i, f1.transition.data() + i, sizeof(double)) != 0) ++differ;
+      EXPECT_EQ(differ, 0) << "entries of the transition matrix that differ in their bits";
+      ASSERT_EQ(ft.structural.size(), f1.structural.size());
+      for (std::size_t k = 0; k < f1.structural.size(); ++k) {
+        EXPECT_EQ(ft.structural[k].real, f1.structural[k].real);
+        EXPECT_EQ(ft.structural[k].imag, f1.structural[k].imag);
+      }
+    }
+    std::printf("  %-14s mu %.1f: %d steps, %ld products N X, estimate %.1e: threads 2, 3, 7 bitwise equal\n", pt.name, pt.mu,
+                f1.steps, f1.rhs_evaluations, f1.error_estimate);
+  }
 }

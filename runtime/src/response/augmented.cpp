@@ -4,6 +4,7 @@
 
 #include "hhc/response/branches.hpp"
 #include "hhc/response/floquet_integrator.hpp"
+#include "hhc/parallel.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -388,7 +389,6 @@ struct FloquetData {
   // The table packed column by column (entry h = one column of all block entries) so that an
   // evaluation is one matrix-vector product.
   Eigen::MatrixXd packed;
-  Eigen::VectorXd trig, packed_at;
   void pack_table() {
     const AugmentedBlocks& b = table[0];
     const Eigen::Index len = b.Kq.size() + b.P.size() + b.Gq.size() + b.Qydd.size();
@@ -411,12 +411,19 @@ struct FloquetData {
     }
     if (psi == cur_psi) return;  // the same azimuth again (the structured integrator's stages)
     cur_psi = psi;
+    blocks_into(psi, cur);
+  }
+  // The tabulated blocks at psi into out. The structured integrator's passes (N, 2N, 4N, ... steps)
+  // meet the same azimuths again: an azimuth already interpolated (the same double) is taken from
+  // the cache, bit for bit. With `concurrent` (the column blocks of a pass on several threads) the
+  // cache is only read, and every azimuth must have been prefetched.
+  void blocks_into(double psi, AugmentedBlocks& out) {
     const double* v = nullptr;
+    thread_local std::vector<double> scratch;
     if (cache_points) {
-      // The structured integrator's passes (N, 2N, 4N, ... steps) meet the same azimuths again: an
-      // azimuth already interpolated (the same double) is taken from the cache, bit for bit.
       const auto it = cache.find(psi);
       if (it != cache.end()) v = column(it->second);
+      else if (concurrent) throw std::logic_error("augmented Floquet: an azimuth the pass did not prepare");
       else {
         const Eigen::Index k = append(1);
         cache.emplace(psi, k);
@@ -424,12 +431,17 @@ struct FloquetData {
         v = column(k);
       }
     } else {
-      packed_at.resize(packed.rows());
-      interpolate(psi, packed_at.data());
-      v = packed_at.data();
+      scratch.resize(static_cast<std::size_t>(packed.rows()));
+      interpolate(psi, scratch.data());
+      v = scratch.data();
     }
+    const AugmentedBlocks& t = table[0];
+    out.Kq.resize(t.Kq.rows(), t.Kq.cols());
+    out.P.resize(t.P.rows(), t.P.cols());
+    out.Gq.resize(t.Gq.rows(), t.Gq.cols());
+    out.Qydd.resize(t.Qydd.rows(), t.Qydd.cols());
     Eigen::Index o = 0;
-    for (Eigen::MatrixXd* M : {&cur.Kq, &cur.P, &cur.Gq, &cur.Qydd}) {
+    for (Eigen::MatrixXd* M : {&out.Kq, &out.P, &out.Gq, &out.Qydd}) {
       Eigen::Map<Eigen::VectorXd>(M->data(), M->size()) = Eigen::Map<const Eigen::VectorXd>(v + o, M->size());
       o += M->size();
     }
@@ -454,8 +466,9 @@ struct FloquetData {
     for (std::size_t j = 0; j < miss.size(); ++j) cache.emplace(miss[j], k0 + static_cast<Eigen::Index>(j));
   }
   // The packed blocks at psi from the table, into out (packed.rows() entries).
-  void interpolate(double psi, double* out) {
+  void interpolate(double psi, double* out) const {
     const int nh = (table_n - 1) / 2;
+    thread_local Eigen::VectorXd trig;
     trig.resize(2 * nh + 1);
     trig(0) = 1.0;
     for (int h = 1; h <= nh; ++h) trig(2 * h - 1) = std::cos(h * psi), trig(2 * h) = std::sin(h * psi);
@@ -467,10 +480,11 @@ struct FloquetData {
     thread_local std::vector<double> s;
     return s;
   }
-  double* column(Eigen::Index k) { return store().data() + k * packed.rows(); }
-  // Room for `count` more columns; the index of the first.
+  std::vector<double>* buf = &store();  // the store of the thread that runs the analysis
+  double* column(Eigen::Index k) const { return buf->data() + k * packed.rows(); }
+  // Room for `count` more columns; the index of the first (not concurrently).
   Eigen::Index append(Eigen::Index count) {
-    std::vector<double>& s = store();
+    std::vector<double>& s = *buf;
     const auto need = static_cast<std::size_t>((stored + count) * packed.rows());
     if (s.size() < need) s.resize(std::max(need, 2 * s.size()));
     const Eigen::Index k = stored;
@@ -479,6 +493,7 @@ struct FloquetData {
   }
   Eigen::Index stored = 0;
   bool cache_points = false;  // the structured integrator only (CVODE's azimuths do not repeat)
+  bool concurrent = false;    // the integrator's column blocks on several threads (cache read only)
   std::unordered_map<double, Eigen::Index> cache;  // azimuth -> column of store()
 };
 
@@ -533,12 +548,20 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
       }
       As.bottomRows(m) = Km;
     }
-    Eigen::MatrixXd top;
     if (d.cache_points) S.prepare = [&](const std::vector<double>& psi) { d.prefetch(psi); };
+    // Column blocks on several threads (Lawson-DOP853 with the table): apply_N reads the prefetched
+    // cache only and keeps its blocks per thread; the exponentials are all formed in prepare_exp.
+    S.threads = lawson8 && d.cache_points ? std::max(1, opt.threads) : 1;
+    d.concurrent = S.threads > 1;
     S.apply_N = [&](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) {
-      d.at(psi);
-      ++d.rhs;
-      augmented_apply_coupling(d.cur, d.aero, X, Y);
+      if (d.concurrent) {
+        thread_local AugmentedBlocks b;
+        d.blocks_into(psi, b);
+        augmented_apply_coupling(b, d.aero, X, Y);
+      } else {
+        d.at(psi);
+        augmented_apply_coupling(d.cur, d.aero, X, Y);
+      }
       Y.topRows(2 * m).noalias() -= As * X.topRows(2 * m);
     };
     // exp(A0 tau) for every tau the integrator uses (Lawson RK4: h/2; Lawson-DOP853: +-c_i h and h, per
@@ -551,30 +574,39 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
       std::vector<double> p, q;
     };
     std::vector<ExpA0> exps;
-    S.apply_exp_A0 = [&](double tau, Eigen::MatrixXd& X) {
-      const ExpA0* ex = nullptr;
+    auto exp_at = [&](double tau) -> const ExpA0* {
       for (const ExpA0& e : exps)
-        if (e.tau == tau) {
-          ex = &e;
-          break;
-        }
-      if (!ex) {
-        ExpA0 e;
-        e.tau = tau;
-        e.Es = (As * tau).exp();
-        e.p.resize(static_cast<std::size_t>(2 * ns));
-        e.q.resize(static_cast<std::size_t>(2 * ns));
-        for (int s = 0; s < ns; ++s) {
-          const auto& a = d.aero[static_cast<std::size_t>(s)];
-          Eigen::Matrix2d A0;
-          A0 << 0.0, 1.0, a.a21, a.a22;
-          const Eigen::Matrix2d Et = (A0 * tau).exp();
-          const auto k = static_cast<std::size_t>(2 * s);
-          e.p[k] = Et(0, 0), e.p[k + 1] = Et(1, 1), e.q[k] = Et(0, 1), e.q[k + 1] = Et(1, 0);
-        }
-        exps.push_back(std::move(e));
-        ex = &exps.back();
+        if (e.tau == tau) return &e;
+      return nullptr;
+    };
+    auto add_exp = [&](double tau) {
+      ExpA0 e;
+      e.tau = tau;
+      e.Es = (As * tau).exp();
+      e.p.resize(static_cast<std::size_t>(2 * ns));
+      e.q.resize(static_cast<std::size_t>(2 * ns));
+      for (int s = 0; s < ns; ++s) {
+        const auto& a = d.aero[static_cast<std::size_t>(s)];
+        Eigen::Matrix2d A0;
+        A0 << 0.0, 1.0, a.a21, a.a22;
+        const Eigen::Matrix2d Et = (A0 * tau).exp();
+        const auto k = static_cast<std::size_t>(2 * s);
+        e.p[k] = Et(0, 0), e.p[k + 1] = Et(1, 1), e.q[k] = Et(0, 1), e.q[k + 1] = Et(1, 0);
       }
+      exps.push_back(std::move(e));
+      return &exps.back();
+    };
+    S.prepare_exp = [&](const std::vector<double>& taus) {
+      for (double tau : taus)
+        if (!exp_at(tau)) add_exp(tau);
+    };
+    S.apply_exp_A0 = [&](double tau, Eigen::MatrixXd& X) {
+      const ExpA0* ex = exp_at(tau);
+      if (!ex) {
+        if (d.concurrent) throw std::logic_error("augmented Floquet: an exponential the pass did not prepare");
+        ex = add_exp(tau);
+      }
+      thread_local Eigen::MatrixXd top;
       top = X.topRows(2 * m);
       X.topRows(2 * m).noalias() = ex->Es * top;
       const double* p = ex->p.data();
@@ -595,6 +627,8 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
     out.transition = lawson8 ? monodromy_lawson8(S, mo, &info) : monodromy_lawson4(S, mo, &info);
     out.steps = info.steps;
     out.error_estimate = info.error_estimate;
+    d.rhs = info.evaluations;  // the products N X of the passes (apply_N is called once per column block)
+    out.column_blocks = S.threads > 1 ? static_cast<int>(partition(n, S.threads, 4).size()) - 1 : 1;
     for (Eigen::Index i = 0; i < out.transition.size(); ++i)
       if (!std::isfinite(out.transition.data()[i])) ok = false;
     if (!ok) out.failure = "the structured integration of the augmented transition matrix is not finite";

@@ -1,5 +1,7 @@
 #include "hhc/response/floquet_integrator.hpp"
 
+#include "hhc/parallel.hpp"
+
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
@@ -197,25 +199,16 @@ void combine(Eigen::MatrixXd& W, const Eigen::MatrixXd& X, const double* f, cons
 //   X_{n+1} = E(h) (X_n + h sum_i b_i K_i).
 // The last stage has c = 1: its term is added after the exponential (E(h) E(-h) = I), so a step
 // costs 12 products N X and 22 exponential applications.
-Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long& evals) {
+// The pass on columns [c0, c1) of the transition matrix (X(0) = those columns of I).
+Eigen::MatrixXd lawson8_block(const SplitPeriodicSystem& S, double h, int N, Eigen::Index c0, Eigen::Index c1) {
   using namespace dop853;
   const int n = S.n, last = stages - 1;
-  const double h = T / N;
-  Eigen::MatrixXd X = Eigen::MatrixXd::Identity(n, n), W(n, n), Y(n, n);
-  std::vector<Eigen::MatrixXd> K(static_cast<std::size_t>(stages), Eigen::MatrixXd(n, n));
+  const Eigen::Index nc = c1 - c0;
+  Eigen::MatrixXd X = Eigen::MatrixXd::Identity(n, n).middleCols(c0, nc), W(n, nc), Y(n, nc);
+  std::vector<Eigen::MatrixXd> K(static_cast<std::size_t>(stages), Eigen::MatrixXd(n, nc));
   constexpr int na = static_cast<int>(sizeof a / sizeof a[0]);
   double f[stages];
   const Eigen::MatrixXd* terms[stages];
-  if (S.prepare) {  // the azimuths of the loop below, computed the same way
-    std::vector<double> psi;
-    psi.reserve(static_cast<std::size_t>(stages * N));
-    for (int step = 0; step < N; ++step) {
-      const double t = step * h;
-      psi.push_back(t);
-      for (int i = 1; i < stages; ++i) psi.push_back(t + c[i] * h);
-    }
-    S.prepare(psi);
-  }
   for (int step = 0; step < N; ++step) {
     const double t = step * h;
     S.apply_N(t, X, K[0]);
@@ -229,7 +222,6 @@ Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long
       S.apply_N(t + c[i] * h, W, Ki);
       if (i != last) S.apply_exp_A0(-c[i] * h, Ki);
     }
-    evals += stages;
     int nt = 0;
     for (int i = 0; i < last; ++i)
       if (b[i] != 0.0) f[nt] = h * b[i], terms[nt++] = &K[static_cast<std::size_t>(i)];
@@ -237,6 +229,48 @@ Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long
     S.apply_exp_A0(h, W);
     X.noalias() = W + (h * b[last]) * Y;
   }
+  return X;
+}
+
+// N uniform Lawson-DOP853 steps over the period, in the frame of the step start (E(tau) = exp(A0 tau)):
+//   Z_i = X_n + h sum_{j<i} a_ij K_j,   K_i = E(-c_i h) N(t_n + c_i h) E(c_i h) Z_i,
+//   X_{n+1} = E(h) (X_n + h sum_i b_i K_i).
+// The last stage has c = 1: its term is added after the exponential (E(h) E(-h) = I), so a step
+// costs 12 products N X and 22 exponential applications. With S.threads > 1 the columns are
+// integrated in blocks, one per thread (each column's arithmetic is the same in any block).
+Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long& evals) {
+  using namespace dop853;
+  const int n = S.n;
+  const double h = T / N;
+  if (S.prepare) {  // the azimuths of the loop, computed the same way
+    std::vector<double> psi;
+    psi.reserve(static_cast<std::size_t>(stages * N));
+    for (int step = 0; step < N; ++step) {
+      const double t = step * h;
+      psi.push_back(t);
+      for (int i = 1; i < stages; ++i) psi.push_back(t + c[i] * h);
+    }
+    S.prepare(psi);
+  }
+  if (S.prepare_exp) {  // the taus of the loop, in the order it first uses them
+    std::vector<double> tau;
+    for (int i = 1; i < stages; ++i) {
+      tau.push_back(c[i] * h);
+      if (i != stages - 1) tau.push_back(-c[i] * h);
+    }
+    tau.push_back(h);
+    S.prepare_exp(tau);
+  }
+  evals += static_cast<long>(stages) * N;
+  if (S.threads <= 1) return lawson8_block(S, h, N, 0, n);
+  const std::vector<int> cut = partition(n, S.threads, 4);
+  std::vector<Eigen::MatrixXd> part(cut.size() - 1);
+  parallel_ranges(static_cast<int>(part.size()), static_cast<int>(part.size()), [&](int p0, int p1) {
+    for (int p = p0; p < p1; ++p)
+      part[static_cast<std::size_t>(p)] = lawson8_block(S, h, N, cut[static_cast<std::size_t>(p)], cut[static_cast<std::size_t>(p) + 1]);
+  });
+  Eigen::MatrixXd X(n, n);
+  for (std::size_t p = 0; p < part.size(); ++p) X.middleCols(cut[p], part[p].cols()) = part[p];
   return X;
 }
 

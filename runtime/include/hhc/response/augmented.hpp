@@ -144,6 +144,7 @@ struct AugmentedFloquet {
   int steps = 0;                  // structured integrators: steps of the accepted (finer) pass
   double error_estimate = 0.0;    // structured integrators: their error estimate (relative)
   double time_s = 0.0;
+  int column_blocks = 1;          // Lawson-DOP853: the column blocks its passes ran in, one per thread
   std::string failure;
   // false with this set: some structural multipliers are below the integration's resolution (after
   // the structured integrator tightened its bound by up to 1e-6): a lost eigenproblem, not a result.

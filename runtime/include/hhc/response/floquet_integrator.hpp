@@ -74,6 +74,16 @@ struct SplitPeriodicSystem {
   // Optional: told before a pass every azimuth at which that pass will call apply_N (the same
   // doubles, in any order, repeats allowed), so that N(psi) can be prepared for all of them at once.
   std::function<void(const std::vector<double>& psi)> prepare;
+  // Optional: told before a pass every tau at which that pass will call apply_exp_A0 (the same
+  // doubles), so that the exponentials can be formed before it.
+  std::function<void(const std::vector<double>& tau)> prepare_exp;
+  // Lawson-DOP853 only: the passes run on this many threads, each integrating a block of columns of
+  // the transition matrix (the columns evolve independently; the blocks are multiples of 4 columns,
+  // hhc::partition). apply_N and apply_exp_A0 are then called concurrently, on disjoint blocks, once
+  // prepare and prepare_exp have been called on the calling thread: they must be safe to call so. The
+  // result is bitwise that of one thread when they compute a column independently of the others
+  // (tests/test_floquet_integrator.cpp checks it on the full linearization).
+  int threads = 1;
 };
 
 // Phi(period) of the split system by Lawson's integrating-factor method on the classical
