@@ -502,11 +502,23 @@ TEST(Augmented, ThreadedColumnBlocksAreBitwiseTheSerialAnalysis) {
       for (Eigen::Index i = 0; i < f1.transition.size(); ++i)
         if (std::memcmp(ft.transition.data() + i, f1.transition.data() + i, sizeof(double)) != 0) ++differ;
       EXPECT_EQ(differ, 0) << "entries of the transition matrix that differ in their bits";
+      EXPECT_EQ(ft.model_evaluations, f1.model_evaluations);
+      // The exponents and their labels (the eigen-analyses and labellings run concurrently too).
       ASSERT_EQ(ft.structural.size(), f1.structural.size());
       for (std::size_t k = 0; k < f1.structural.size(); ++k) {
         EXPECT_EQ(ft.structural[k].real, f1.structural[k].real);
         EXPECT_EQ(ft.structural[k].imag, f1.structural[k].imag);
+        EXPECT_EQ(ft.structural[k].participation, f1.structural[k].participation);
+        EXPECT_EQ(ft.structural[k].mode, f1.structural[k].mode);
       }
+      ASSERT_EQ(ft.aerodynamic.size(), f1.aerodynamic.size());
+      for (std::size_t k = 0; k < f1.aerodynamic.size(); ++k) {
+        EXPECT_EQ(ft.aerodynamic[k].real, f1.aerodynamic[k].real);
+        EXPECT_EQ(ft.aerodynamic[k].station, f1.aerodynamic[k].station);
+        EXPECT_EQ(ft.aerodynamic[k].resolved, f1.aerodynamic[k].resolved);
+      }
+      ASSERT_EQ(ft.averaged.size(), f1.averaged.size());
+      for (std::size_t k = 0; k < f1.averaged.size(); ++k) EXPECT_EQ(ft.averaged[k].imag, f1.averaged[k].imag);
     }
     std::printf("  %-14s mu %.1f: %d steps, %ld products N X, estimate %.1e: threads 2, 3, 7 bitwise equal\n", pt.name, pt.mu,
                 f1.steps, f1.rhs_evaluations, f1.error_estimate);

@@ -350,12 +350,23 @@ struct FloquetData {
   double cur_psi = std::numeric_limits<double>::quiet_NaN();  // azimuth of `cur` (table only)
 
   void blocks_at(double psi, AugmentedBlocks& b) {
+    compute_blocks(psi, b);
+    ++evals;
+  }
+  // The same without the count: safe to call from several threads.
+  void compute_blocks(double psi, AugmentedBlocks& b) const {
     Eigen::VectorXd a, ad, add, h;
     y->eval(psi, &a, &ad, &add);
     H->eval(psi, &h, nullptr, nullptr);
     const std::vector<double> Hv(h.data(), h.data() + h.size());
     augmented_blocks(*model, a, ad, add, psi, *controls, Hv, opt->jacobian, opt->fd_step, b);
-    ++evals;
+  }
+  // The blocks at psi_j = 2 pi j / N, j = 0 .. N - 1, on `threads` threads.
+  std::vector<AugmentedBlocks> blocks_uniform(int N, int threads) {
+    std::vector<AugmentedBlocks> bs(static_cast<std::size_t>(N));
+    parallel_for(threads, N, [&](int j) { compute_blocks(2 * M_PI * j / N, bs[static_cast<std::size_t>(j)]); });
+    evals += N;
+    return bs;
   }
   static void axpy(AugmentedBlocks& acc, const AugmentedBlocks& b, double f) {
     acc.Kq += f * b.Kq;
@@ -369,14 +380,14 @@ struct FloquetData {
     z.Gq = Eigen::MatrixXd::Zero(b.Gq.rows(), b.Gq.cols());
     z.Qydd = Eigen::MatrixXd::Zero(b.Qydd.rows(), b.Qydd.cols());
   }
-  void build_table(int N) {
+  void build_table(int N, int threads) {
     table_n = N;
     const int nh = (N - 1) / 2;
-    AugmentedBlocks b;
+    const std::vector<AugmentedBlocks> bs = blocks_uniform(N, threads);
     table.assign(static_cast<std::size_t>(2 * nh + 1), AugmentedBlocks{});
     for (int j = 0; j < N; ++j) {
       const double psi = 2 * M_PI * j / N;
-      blocks_at(psi, b);
+      const AugmentedBlocks& b = bs[static_cast<std::size_t>(j)];
       if (j == 0)
         for (auto& t : table) zero_like(t, b);
       axpy(table[0], b, 1.0 / N);
@@ -525,7 +536,8 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   if (d.aero.empty()) throw std::invalid_argument("augmented_floquet: the model has no aerodynamic states");
   const int m = model.modes(), ns = static_cast<int>(d.aero.size()), n = 2 * m + 2 * ns;
   d.n = n;
-  if (opt.tabulate > 0) d.build_table(opt.tabulate | 1), d.pack_table();
+  const int threads = std::max(1, opt.threads);
+  if (opt.tabulate > 0) d.build_table(opt.tabulate | 1, threads), d.pack_table();
   double tol = std::max(opt.rtol_min, rtol);
   bool ok = true;
   const bool lawson8 = opt.augmented_integrator == ResponseOptions::AugmentedIntegrator::lawson8;
@@ -666,14 +678,19 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   if (!ok) return false;
 
   // psi-averaged augmented matrix: frequency branches, and the estimate for unresolved multipliers.
+  // With several threads the 16 azimuths run concurrently and so do the two eigen-analyses and the two
+  // labellings below (each computes what it computes serially; the sum is taken in the serial order).
   const int NB = 16;
   Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(n, n);
-  AugmentedBlocks b;
-  for (int j = 0; j < NB; ++j) {
-    d.blocks_at(2 * M_PI * j / NB, b);
-    Abar += augmented_matrix(b, d.aero) / NB;
+  {
+    const std::vector<AugmentedBlocks> bs = d.blocks_uniform(NB, threads);
+    for (int j = 0; j < NB; ++j) Abar += augmented_matrix(bs[static_cast<std::size_t>(j)], d.aero) / NB;
   }
-  Eigen::EigenSolver<Eigen::MatrixXd> es(out.transition), eb(Abar);
+  Eigen::EigenSolver<Eigen::MatrixXd> es, eb;
+  parallel_for(std::min(threads, 2), 2, [&](int k) {
+    if (k == 0) es.compute(out.transition);
+    else eb.compute(Abar);
+  });
   const Eigen::VectorXcd L = es.eigenvalues(), lb = eb.eigenvalues();
   const std::vector<double> sx = aero_x(d.aero);
   // A multiplier is known to (integration tolerance) x ||Phi|| absolutely: resolved (relative
@@ -687,10 +704,11 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
                        out.transition.cwiseAbs().rowwise().sum().maxCoeff();
   std::vector<bool> unresolved(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) unresolved[static_cast<std::size_t>(j)] = std::abs(L(j)) < resolve_floor;
-  std::vector<AugmentedExponent> all;
-  label_exponents(es.eigenvectors(), m, ns, labels, sx, all, &unresolved);
-  std::vector<AugmentedExponent> avg;
-  label_exponents(eb.eigenvectors(), m, ns, labels, sx, avg);
+  std::vector<AugmentedExponent> all, avg;
+  parallel_for(std::min(threads, 2), 2, [&](int k) {
+    if (k == 0) label_exponents(es.eigenvectors(), m, ns, labels, sx, all, &unresolved);
+    else label_exponents(eb.eigenvectors(), m, ns, labels, sx, avg);
+  });
   for (int i = 0; i < n; ++i) {
     if (!avg[static_cast<std::size_t>(i)].structural) continue;
     FloquetExponent e = avg[static_cast<std::size_t>(i)];
