@@ -14,6 +14,7 @@
 #include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
+#include "hhc/parallel.hpp"
 #include "hhc/constants.hpp"
 #include "hhc/hhc/plant.hpp"
 #include "hhc/trim/full_trim.hpp"
@@ -42,6 +43,7 @@ struct HhcOptions {
   std::string noise = "later";
   std::string noise_scale = "1";  // multiplies every Kalman variance (units of Z^2), or "auto"
   std::string transfer = "increments";  // increments | central (the initial T)
+  int threads = 0;                      // threads inside one analysis (0: the machine's)
   double central_step = 0.02;
   bool json = false, timing = false, verbose = false;
   std::string csv;
@@ -68,6 +70,7 @@ trim::FullTrimOptions full_trim_options(const HhcOptions& o) {
   fo.model = model_options(o);
   fo.harmonics = o.harmonics;
   fo.response.solver = response::parse_periodic_solver(o.solver);
+  fo.response.threads = o.threads > 0 ? o.threads : hardware_threads();
   fo.verbose = o.verbose;
   return fo;
 }
@@ -108,6 +111,7 @@ hhcloop::PlantOptions plant_options(const HhcOptions& o, const Case& c) {
   po.response.harmonics = o.harmonics > 0 ? o.harmonics : c.discretization.harmonics;
   po.response.tolerance = o.tolerance;
   po.response.solver = response::parse_periodic_solver(o.solver);
+  po.response.threads = o.threads > 0 ? o.threads : hardware_threads();
   po.objective = hhcloop::parse_objective(o.objective);
   po.inputs = parse_inputs(o.inputs);
   return po;
@@ -609,6 +613,9 @@ void add_common(CLI::App* s, HhcOptions& o) {
   s->add_option("--csv", o.csv, "write the histories to this CSV (scripts/plot_hhc.py)");
   s->add_flag("--json", o.json, "print JSON to stdout");
   s->add_flag("--verbose", o.verbose, "progress on stderr");
+  s->add_option("--threads", o.threads,
+                "threads inside one analysis (default 0: the machine's hardware threads; 1: serial); the results are the same for every N")
+      ->check(CLI::Range(0, 256));
 }
 
 }  // namespace

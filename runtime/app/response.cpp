@@ -15,6 +15,7 @@
 #include "hhc/analysis/rotor_analysis.hpp"
 #include "hhc/case.hpp"
 #include "hhc/cli.hpp"
+#include "hhc/parallel.hpp"
 #include "hhc/constants.hpp"
 #include "hhc/hubloads/hubloads.hpp"
 #include "hhc/response/augmented.hpp"
@@ -47,6 +48,7 @@ struct SimOptions {
   std::string hub_quadrature = "eom";  // eom (the stations of the equations of motion) | report16
   std::string solver = "quasilinearization";  // | harmonic-balance (docs/response.md)
   std::string trim_accelerator = "harmonic-balance";  // | reduced (the quasi-Newton trim's, docs/trim.md)
+  int threads = 0;  // threads inside one analysis (0: the machine's; docs/performance.md)
 };
 
 void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
@@ -84,6 +86,9 @@ void add_common(CLI::App* s, SimOptions& o, bool forward_flight) {
       ->check(CLI::IsMember({"reduced", "harmonic-balance"}));
   s->add_option("--lambda", o.lambda, "inflow ratio, with --theta0-deg (default: momentum theory sqrt(C_W/2) in hover)");
   s->add_flag("--verbose", o.verbose, "progress on stderr");
+  s->add_option("--threads", o.threads,
+                "threads inside one analysis (default 0: the machine's hardware threads; 1: serial); the results are the same for every N")
+      ->check(CLI::Range(0, 256));
   if (forward_flight) {
     s->add_option("--mu", o.mu, "advance ratio")->required()->check(CLI::Range(0.0, 1.0));
     s->add_option("--theta1s-deg", o.theta1s_deg, "sine cyclic pitch, deg (with --theta0-deg; default 0)");
@@ -160,6 +165,7 @@ response::ResponseOptions response_options(const SimOptions& o, const Case& c) {
   // The same solver for the trim's responses and the reported one: the trim converges the model the
   // response reports (docs/trim.md).
   ro.solver = response::parse_periodic_solver(o.solver);
+  ro.threads = o.threads > 0 ? o.threads : hardware_threads();
   return ro;
 }
 
@@ -612,6 +618,9 @@ void register_response(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"quasilinearization", "harmonic-balance"}));
   t->add_flag("--json", to->json, "print JSON to stdout");
   t->add_flag("--verbose", to->verbose, "progress on stderr");
+  t->add_option("--threads", to->threads,
+                "threads inside one analysis (default 0: the machine's hardware threads; 1: serial); the results are the same for every N")
+      ->check(CLI::Range(0, 256));
   t->callback([to, &action]() { action = [to]() { return run_trim_command(*to); }; });
 }
 
