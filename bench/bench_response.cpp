@@ -171,15 +171,20 @@ void solver_scaling(benchmark::State& state, response::PeriodicSolver solver, in
   const auto& labels = mm.labels;
   int iterations = 0;
   long evaluations = 0;
+  double jacobian_s = 0.0;
   for (auto _ : state) {
     auto r = response::solve_periodic(model, f.ctl(), ro, labels);
     if (!r.converged) state.SkipWithError(("response did not converge: " + r.failure).c_str());
     iterations = r.iterations;
     evaluations = r.model_evaluations + r.rhs_evaluations;
+    jacobian_s += r.time_jacobian_s;
     benchmark::DoNotOptimize(r.floquet.data());
   }
   state.counters["iterations"] = iterations;
   state.counters["linearizations"] = static_cast<double>(evaluations);
+  // Wall time per response in the evaluations with Jacobians (the QL table, the HB passes and the
+  // Floquet tables: the parts that run on ResponseOptions::threads).
+  if (state.iterations() > 0) state.counters["jacobian_ms"] = 1e3 * jacobian_s / static_cast<double>(state.iterations());
 }
 void BM_Response_HarmonicBalance(benchmark::State& s) { solver_scaling(s, response::PeriodicSolver::harmonic_balance); }
 void BM_Response_Quasilinearization(benchmark::State& s) { solver_scaling(s, response::PeriodicSolver::quasilinearization); }
