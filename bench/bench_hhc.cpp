@@ -16,6 +16,12 @@
 // i.e. the modes at the trimmed collective, and T), loop_ms; responses
 // (converged periodic responses); the final N_b/rev peak-to-peak of the three hub shears in percent of
 // the baseline (vt_pct, lt_pct, ln_pct), so that the two T's are compared at their outcome too.
+// The *_Threads2 variants run the plant with ResponseOptions::threads = 2 (the Floquet analyses beside
+// the next responses, docs/hhc.md "Threads"; the trim stays on one thread): their counters are WALL
+// ms (the process's CPU time counts both threads) and the benchmark's time is real time; run them
+// pinned to two cores (taskset -c 0,1) against the serial ones on one (taskset -c 0). Their result
+// counters (responses, *_pct) are those of the serial variants, bit for bit. process_cpu_ms: the CPU
+// time of all threads of the process per iteration, trim included (the work done).
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -32,14 +38,19 @@ namespace {
 
 using namespace hhc;
 
-// CPU time of the process in ms (the benchmarks are single-threaded): the split below is then
-// comparable with Google Benchmark's cpu_time on a machine shared with other jobs.
+// CPU time of the process in ms (the serial variants): the split below is then comparable with
+// Google Benchmark's cpu_time on a machine shared with other jobs.
 double cpu_now() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
-double cpu_ms_since(double t0) { return cpu_now() - t0; }
+// Wall time in ms (the threaded variants).
+double wall_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 struct Fixture {
   analysis::RotorAnalysis rotor{load_case(std::string(HHC_SOURCE_DIR) + "/cases/soft_inplane.toml")};
@@ -53,13 +64,18 @@ const Fixture& fixture() {
 enum class Transfer { increments, exact };
 
 void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transfer,
-              response::PeriodicSolver solver = response::PeriodicSolver::quasilinearization) {
+              response::PeriodicSolver solver = response::PeriodicSolver::quasilinearization, int threads = 1) {
   const auto& f = fixture();
+  // Serial: CPU time of the process; threaded: wall time.
+  const auto now = threads > 1 ? wall_now : cpu_now;
+  const auto ms_since = [&](double t0) { return now() - t0; };
   constexpr double mu = 0.3;
   double trim_ms = 0.0, transfer_ms = 0.0, loop_ms = 0.0, responses = 0.0;
   double pct[3] = {0.0, 0.0, 0.0};
+  double process_cpu_ms = 0.0;
   for (auto _ : state) {
-    double t0 = cpu_now();
+    const double c0 = cpu_now();
+    double t0 = now();
     trim::FullTrimOptions fo;
     fo.model.aero = aero;
     fo.response.solver = solver;
@@ -74,13 +90,14 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
     po.response.harmonics = f.rotor.rotor_case().discretization.harmonics;
     po.response.tolerance = 1e-6;
     po.response.solver = solver;
+    po.response.threads = threads;
     po.objective = hhcloop::Objective::shears;
     hhcloop::ClosedLoopOptions lo;  // the CLI defaults: fixed-gain, global, later noise, lambda 1
     lo.controller = hhcloop::ControllerKind::fixed_gain;
     lo.mode = control::Model::kGlobal;
     lo.iterations = 5;
-    trim_ms += cpu_ms_since(t0);
-    t0 = cpu_now();
+    trim_ms += ms_since(t0);
+    t0 = now();
     hhcloop::NonlinearPlant plant(f.rotor, ctl, po);  // the model at the trimmed collective
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
     const hhcloop::TransferResult T0 = transfer == Transfer::increments
@@ -90,14 +107,15 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
       state.SkipWithError(("response did not converge: " + T0.diagnostics.failure).c_str());
       return;
     }
-    transfer_ms += cpu_ms_since(t0);
-    t0 = cpu_now();
+    transfer_ms += ms_since(t0);
+    t0 = now();
     const auto res = hhcloop::run_closed_loop(plant, lo, &T0.T);
     if (!res.converged) {
       state.SkipWithError(("response did not converge: " + res.diagnostics.failure).c_str());
       return;
     }
-    loop_ms += cpu_ms_since(t0);
+    loop_ms += ms_since(t0);
+    process_cpu_ms += cpu_now() - c0;
     responses += plant.responses();
     const auto& b0 = res.evaluations.front().loads;
     const auto& bl = res.evaluations.back().loads;
@@ -109,6 +127,7 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
   state.counters["transfer_ms"] = C(transfer_ms, C::kAvgIterations);
   state.counters["loop_ms"] = C(loop_ms, C::kAvgIterations);
   state.counters["responses"] = C(responses, C::kAvgIterations);
+  state.counters["process_cpu_ms"] = C(process_cpu_ms, C::kAvgIterations);  // all threads, trim included
   state.counters["vt_pct"] = pct[0];
   state.counters["lt_pct"] = pct[1];
   state.counters["ln_pct"] = pct[2];
@@ -125,6 +144,16 @@ void BM_HHC_Increments_Quasisteady_HB(benchmark::State& s) {
 void BM_HHC_Increments_Unsteady_HB(benchmark::State& s) {
   hhc_loop(s, response::AeroModel::unsteady, Transfer::increments, response::PeriodicSolver::harmonic_balance);
 }
+// The same with the plant on two threads (wall-clock counters).
+void BM_HHC_Increments_Quasisteady_HB_Threads2(benchmark::State& s) {
+  hhc_loop(s, response::AeroModel::quasisteady, Transfer::increments, response::PeriodicSolver::harmonic_balance, 2);
+}
+void BM_HHC_Increments_Unsteady_HB_Threads2(benchmark::State& s) {
+  hhc_loop(s, response::AeroModel::unsteady, Transfer::increments, response::PeriodicSolver::harmonic_balance, 2);
+}
+void BM_HHC_Increments_Unsteady_Threads2(benchmark::State& s) {
+  hhc_loop(s, response::AeroModel::unsteady, Transfer::increments, response::PeriodicSolver::quasilinearization, 2);
+}
 
 }  // namespace
 
@@ -135,4 +164,7 @@ BENCHMARK(BM_HHC_Increments_Unsteady)->Unit(benchmark::kMillisecond)->Iterations
 BENCHMARK(BM_HHC_Exact_Unsteady)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_HHC_Increments_Quasisteady_HB)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_HHC_Increments_Unsteady_HB)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_HHC_Increments_Quasisteady_HB_Threads2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_HHC_Increments_Unsteady_HB_Threads2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_HHC_Increments_Unsteady_Threads2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 BENCHMARK_MAIN();

@@ -2,8 +2,14 @@
 #include "hhc/hhc/plant.hpp"
 
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <system_error>
+#include <thread>
 
 #include "hhc/constants.hpp"
 
@@ -21,6 +27,46 @@ Eigen::VectorXd measure_or_unwind(NonlinearPlant& plant, const Eigen::VectorXd& 
   const PlantEvaluation& e = plant.evaluate(theta_deg);
   if (!e.converged) throw Failed{e.diagnostics};
   return e.Z;
+}
+
+// NonlinearPlant::begin_concurrent_floquet ... end_concurrent_floquet as a scope: end() reports;
+// leaving the scope without end() (an exception) waits for the analyses and drops their results.
+class ConcurrentFloquet {
+ public:
+  explicit ConcurrentFloquet(NonlinearPlant& plant) : plant_(plant) { plant_.begin_concurrent_floquet(); }
+  ~ConcurrentFloquet() {
+    if (ended_) return;
+    try {
+      plant_.end_concurrent_floquet();
+    } catch (...) {  // already unwinding
+    }
+  }
+  ConcurrentFloquet(const ConcurrentFloquet&) = delete;
+  ConcurrentFloquet& operator=(const ConcurrentFloquet&) = delete;
+  std::optional<ConcurrentFailure> end() {
+    ended_ = true;
+    return plant_.end_concurrent_floquet();
+  }
+
+ private:
+  NonlinearPlant& plant_;
+  bool ended_ = false;
+};
+
+// After end_concurrent_floquet: copies[i] is history()[index[i]] taken before its exponents were
+// written; the copies at or after a failed evaluation are dropped (the serial run never made them),
+// the others receive the exponents and the analysis time. Returns how many are kept.
+std::size_t patch_copies(const NonlinearPlant& plant, const std::vector<std::size_t>& index,
+                         const std::optional<ConcurrentFailure>& failure, const std::function<PlantEvaluation&(std::size_t)>& copy) {
+  std::size_t kept = 0;
+  for (; kept < index.size(); ++kept) {
+    if (failure && index[kept] >= failure->history_index) break;
+    const PlantEvaluation& h = plant.history()[index[kept]];
+    PlantEvaluation& c = copy(kept);
+    c.floquet = h.floquet;
+    c.time_s = h.time_s;
+  }
+  return kept;
 }
 }  // namespace
 
@@ -99,6 +145,167 @@ BlockParts block_parts(const Eigen::MatrixXd& T, int load, int channel) {
   return b;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Concurrent Floquet analyses (NonlinearPlant::begin_concurrent_floquet).
+
+// One full-linearization Floquet analysis of a converged response, and what the serial evaluate()
+// would have left in the plant had it failed.
+struct NonlinearPlant::FloquetJob {
+  response::ModalModel modal;    // keeps the model alive
+  response::Controls ctl;
+  response::ResponseOptions ro;  // the response's options (floquet false), on one thread
+  response::ResponseResult r;    // the converged response; full_floquet writes its exponents here
+  // The evaluation (history()[history_index]) and the plant's state before it.
+  std::size_t history_index = 0;
+  Eigen::VectorXd theta_deg;
+  response::Controls trim;
+  bool had_previous = false;
+  response::FourierSeries previous;
+  int responses_before = 0;
+  // Results, written by the thread that runs it, read after FloquetQueue::drain.
+  bool ok = false;
+  double time_s = 0.0;
+  std::exception_ptr error;
+
+  void run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      response::AugmentedFloquet aug;
+      ok = response::full_floquet(*modal.model, ctl, ro, modal.labels, r, aug);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+};
+
+// A first-in first-out queue of jobs and the worker threads that run them (a job writes only its
+// own results, so which thread runs it does not matter).
+class NonlinearPlant::FloquetQueue {
+ public:
+  explicit FloquetQueue(int workers) {
+    for (int i = 0; i < workers; ++i) {
+      try {
+        threads_.emplace_back([this] { work(); });
+      } catch (const std::system_error&) {
+        break;  // fewer workers; drain() runs the rest
+      }
+    }
+  }
+  ~FloquetQueue() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+  FloquetQueue(const FloquetQueue&) = delete;
+  FloquetQueue& operator=(const FloquetQueue&) = delete;
+
+  void push(std::shared_ptr<FloquetJob> job) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      queue_.push_back(std::move(job));
+    }
+    wake_.notify_one();
+  }
+  // No job queued or running.
+  bool idle() {
+    std::lock_guard<std::mutex> lock(m_);
+    return queue_.empty() && running_ == 0;
+  }
+  // Runs queued jobs on the calling thread too until none is queued or running.
+  void drain() {
+    std::unique_lock<std::mutex> lock(m_);
+    for (;;) {
+      if (!queue_.empty()) {
+        run_front(lock);
+        continue;
+      }
+      if (running_ == 0) return;
+      done_.wait(lock);
+    }
+  }
+
+ private:
+  void run_front(std::unique_lock<std::mutex>& lock) {
+    std::shared_ptr<FloquetJob> job = std::move(queue_.front());
+    queue_.pop_front();
+    ++running_;
+    lock.unlock();
+    job->run();  // never throws
+    lock.lock();
+    --running_;
+    done_.notify_all();
+  }
+  void work() {
+    std::unique_lock<std::mutex> lock(m_);
+    for (;;) {
+      wake_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopped
+      run_front(lock);
+    }
+  }
+  std::mutex m_;
+  std::condition_variable wake_, done_;
+  std::deque<std::shared_ptr<FloquetJob>> queue_;
+  int running_ = 0;
+  bool stop_ = false;
+  std::vector<std::thread> threads_;
+};
+
+NonlinearPlant::~NonlinearPlant() = default;  // joins the workers (queue_) after their jobs
+
+void NonlinearPlant::begin_concurrent_floquet() { ++concurrent_depth_; }
+
+std::optional<ConcurrentFailure> NonlinearPlant::end_concurrent_floquet() {
+  if (concurrent_depth_ == 0) throw std::logic_error("NonlinearPlant::end_concurrent_floquet without begin");
+  if (queue_) queue_->drain();
+  std::vector<std::shared_ptr<FloquetJob>> jobs;
+  jobs.swap(jobs_);
+  if (--concurrent_depth_ == 0) queue_.reset();
+  // In the serial order: the first analysis that failed ends what the serial run computed.
+  for (const auto& j : jobs) {
+    if (j->error || !j->ok) {
+      history_.resize(j->history_index);
+      have_previous_ = j->had_previous;
+      previous_ = j->previous;
+      responses_ = j->responses_before + 1;
+      if (j->error) std::rethrow_exception(j->error);
+      ConcurrentFailure f;
+      f.history_index = j->history_index;
+      f.failure = {"periodic response did not converge: " + j->r.failure, {}, j->theta_deg};
+      for (const auto& h : j->r.history) f.failure.residual_history.push_back(h.norm);
+      failed_ = PlantEvaluation{};
+      failed_.theta_deg = j->theta_deg;
+      failed_.mu = j->trim.mu;
+      failed_.trim = j->trim;
+      failed_.response_iterations = j->r.iterations;
+      failed_.converged = false;
+      failed_.diagnostics = f.failure;
+      return f;
+    }
+    PlantEvaluation& e = history_[j->history_index];
+    e.floquet = std::move(j->r.floquet);
+    e.time_s += j->time_s;
+  }
+  return std::nullopt;
+}
+
+void NonlinearPlant::clear_history() {
+  if (!jobs_.empty())
+    throw std::logic_error("NonlinearPlant::clear_history with Floquet analyses pending (end_concurrent_floquet first)");
+  history_.clear();
+}
+
+bool NonlinearPlant::full_floquet_due() const {
+  return opt_.response.floquet && opt_.linearization == response::Linearization::full &&
+         response::has_aerodynamic_states(modal_.model->options().aero);
+}
+
+// ---------------------------------------------------------------------------------------------
+
 NonlinearPlant::NonlinearPlant(const response::ModelSource& rotor, const response::Controls& trimmed,
                                PlantOptions options)
     : rotor_(&rotor), case_(rotor.rotor_case()), trim_(trimmed), opt_(std::move(options)) {
@@ -124,14 +331,18 @@ void NonlinearPlant::set_trim(const response::Controls& trimmed) {
 }
 
 bool NonlinearPlant::solve(const response::Controls& ctl, const Eigen::VectorXd& theta_deg, response::ResponseResult& r,
-                           PlantFailure& failure) {
+                           PlantFailure& failure, FloquetJob* deferred) {
   const response::FourierSeries* init = (opt_.warm_start && have_previous_) ? &previous_ : nullptr;
-  const bool full = opt_.response.floquet && opt_.linearization == response::Linearization::full &&
-                    response::has_aerodynamic_states(modal_.model->options().aero);
+  const bool full = full_floquet_due();
   response::ResponseOptions ro = opt_.response;
   if (full) ro.floquet = false;  // replaced by the full linearization's below
+  if (deferred) {
+    deferred->ro = ro;
+    deferred->ro.threads = 1;
+    if (queue_ && !queue_->idle()) ro.threads = 1;  // the other threads run analyses
+  }
   r = response::solve_periodic(*modal_.model, ctl, ro, modal_.labels, init, modal_.weights);
-  if (full) {  // (nothing when the response did not converge)
+  if (full && !deferred) {  // (nothing when the response did not converge)
     response::AugmentedFloquet aug;
     response::full_floquet(*modal_.model, ctl, ro, modal_.labels, r, aug);
   }
@@ -186,9 +397,18 @@ const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg
     if (moved) build_models();  // modes at the new collective (cold start)
   }
   const response::Controls ctl = controls_at(physical);
+  // Inside begin_concurrent_floquet with threads: the full linearization's analysis is queued.
+  std::shared_ptr<FloquetJob> job;
+  if (concurrent_depth_ > 0 && opt_.response.threads > 1 && !opt_.retrim && full_floquet_due()) {
+    job = std::make_shared<FloquetJob>();
+    job->had_previous = have_previous_;
+    job->previous = previous_;
+    job->responses_before = responses_;
+    job->trim = trim_;
+  }
   response::ResponseResult r;
   PlantFailure failure;
-  if (!solve(ctl, theta_deg, r, failure)) return failed(std::move(failure), r.iterations);
+  if (!solve(ctl, theta_deg, r, failure, job.get())) return failed(std::move(failure), r.iterations);
   PlantEvaluation e;
   e.theta_deg = theta_deg;
   e.loads = hubloads::compute_hub_loads(case_, *modal_.model, ctl, r);
@@ -198,6 +418,16 @@ const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg
   e.mu = trim_.mu;
   e.trim = trim_;
   e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (job) {
+    job->modal = modal_;
+    job->ctl = ctl;
+    job->r = std::move(r);
+    job->history_index = history_.size();
+    job->theta_deg = theta_deg;
+    if (!queue_) queue_ = std::make_unique<FloquetQueue>(opt_.response.threads - 1);
+    jobs_.push_back(job);
+    queue_->push(std::move(job));
+  }
   history_.push_back(std::move(e));
   return history_.back();
 }
@@ -277,6 +507,9 @@ TransferResult transfer_matrix_increments(NonlinearPlant& plant, const Eigen::Ve
   TransferResult out;
   const bool floquet = plant.options().response.floquet;
   int calls = 0;  // identify_by_perturbation evaluates the baseline first
+  // With threads, the baseline's Floquet analysis runs beside the increments (each increment starts
+  // from the previous converged response, so they run one after the other).
+  ConcurrentFloquet concurrent(plant);
   try {
     const auto p = control::identify_by_perturbation(
         [&](const Eigen::VectorXd& th) {
@@ -291,12 +524,18 @@ TransferResult transfer_matrix_increments(NonlinearPlant& plant, const Eigen::Ve
     out.diagnostics = f.f;
   }
   plant.set_floquet(floquet);
+  if (auto f = concurrent.end()) {  // (the serial run stopped at that evaluation)
+    out = TransferResult{};
+    out.converged = false;
+    out.diagnostics = f->failure;
+  }
   return out;
 }
 
 TransferResult transfer_matrix_central(NonlinearPlant& plant, const Eigen::VectorXd& theta_base_deg, double h_deg) {
   if (!(h_deg > 0.0)) throw std::invalid_argument("transfer_matrix_central: h must be > 0");
   TransferResult r;
+  ConcurrentFloquet concurrent(plant);  // the analyses beside the next responses (threads > 1)
   try {
     r.Z_base = measure_or_unwind(plant, theta_base_deg);
     r.T.resize(r.Z_base.size(), theta_base_deg.size());
@@ -312,6 +551,10 @@ TransferResult transfer_matrix_central(NonlinearPlant& plant, const Eigen::Vecto
     r.converged = false;
     r.diagnostics = f.f;
   }
+  if (auto f = concurrent.end()) {  // (the serial run stopped at that evaluation)
+    r.converged = false;
+    r.diagnostics = f->failure;
+  }
   return r;
 }
 
@@ -325,6 +568,8 @@ Eigen::VectorXd channel_input(int channel, double amp_deg, double phase_deg) {
 
 PhaseSweep phase_sweep(NonlinearPlant& plant, int channel, double amp_deg, const std::vector<double>& phases_deg) {
   PhaseSweep out;
+  std::vector<std::size_t> index;  // history() index of each point
+  ConcurrentFloquet concurrent(plant);
   for (double ph : phases_deg) {
     const PlantEvaluation& e = plant.evaluate(channel_input(channel, amp_deg, ph));
     if (!e.converged) {
@@ -333,6 +578,13 @@ PhaseSweep phase_sweep(NonlinearPlant& plant, int channel, double amp_deg, const
       break;
     }
     out.points.push_back({ph, e});
+    index.push_back(plant.history().size() - 1);
+  }
+  const auto f = concurrent.end();
+  out.points.resize(patch_copies(plant, index, f, [&](std::size_t i) -> PlantEvaluation& { return out.points[i].eval; }));
+  if (f) {
+    out.converged = false;
+    out.diagnostics = f->failure;
   }
   return out;
 }
@@ -340,6 +592,8 @@ PhaseSweep phase_sweep(NonlinearPlant& plant, int channel, double amp_deg, const
 AmplitudeSweep amplitude_sweep(NonlinearPlant& plant, int component, const std::vector<double>& amplitudes_deg) {
   if (component < 0 || component > 5) throw std::invalid_argument("amplitude_sweep: component must be 0..5");
   AmplitudeSweep out;
+  std::vector<std::size_t> index;  // history() index of each point
+  ConcurrentFloquet concurrent(plant);
   for (double a : amplitudes_deg) {
     Eigen::VectorXd th = Eigen::VectorXd::Zero(6);
     th(component) = a;
@@ -350,6 +604,13 @@ AmplitudeSweep amplitude_sweep(NonlinearPlant& plant, int component, const std::
       break;
     }
     out.points.push_back(e);
+    index.push_back(plant.history().size() - 1);
+  }
+  const auto f = concurrent.end();
+  out.points.resize(patch_copies(plant, index, f, [&](std::size_t i) -> PlantEvaluation& { return out.points[i]; }));
+  if (f) {
+    out.converged = false;
+    out.diagnostics = f->failure;
   }
   return out;
 }
@@ -422,14 +683,18 @@ control::LoopOptions loop_options(const ClosedLoopOptions& o, int m, int n) {
 }
 
 // A plant callback that answers the first call at `cached_theta` from a known evaluation (the
-// baseline already computed for the increments) and records every evaluation in order.
+// baseline already computed for the increments, history()[cached_index]) and records every
+// evaluation in order, with its index in the plant's history().
 struct RecordingPlant {
   NonlinearPlant* plant;
   std::vector<PlantEvaluation>* out;
+  std::vector<std::size_t>* index;
   const PlantEvaluation* cached = nullptr;
+  std::size_t cached_index = 0;
   Eigen::VectorXd operator()(const Eigen::VectorXd& theta) {
     if (cached && theta == cached->theta_deg) {
       out->push_back(*cached);
+      index->push_back(cached_index);
       cached = nullptr;
       return out->back().Z;
     }
@@ -437,6 +702,7 @@ struct RecordingPlant {
     const PlantEvaluation& e = plant->evaluate(theta);
     if (!e.converged) throw Failed{e.diagnostics};
     out->push_back(e);
+    index->push_back(plant->history().size() - 1);
     return out->back().Z;
   }
 };
@@ -466,6 +732,10 @@ ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions&
     res.diagnostics = f;
     return std::move(res);
   };
+  // With threads, each iterate's Floquet analysis (reported, never fed back: the next command
+  // depends on Z alone and the next response starts from this one's y) runs beside the next
+  // responses; the copies in res.evaluations receive the exponents at the end.
+  ConcurrentFloquet concurrent(plant);
   if (T_initial) {
     res.T_initial = *T_initial;
     baseline = plant.evaluate(zero);
@@ -491,12 +761,28 @@ ClosedLoopResult run_closed_loop(NonlinearPlant& plant, const ClosedLoopOptions&
   res.setup = make_control(oo, res.Z_baseline, res.T_hat);
   control::HhcLoop loop(*res.setup.identifier, *res.setup.controller,
                         loop_options(o, static_cast<int>(res.T_initial.rows()), n));
-  RecordingPlant rp{&plant, &res.evaluations, &baseline};
+  std::vector<std::size_t> index;
+  RecordingPlant rp{&plant, &res.evaluations, &index, &baseline, 0};  // the baseline is history()[0]
+  std::optional<PlantFailure> loop_failure;
   try {
     res.records = loop.run(std::ref(rp), zero, o.iterations);
   } catch (const Failed& f) {
-    return fail(f.f);
+    loop_failure = f.f;
   }
+  const auto f = concurrent.end();
+  if (f && T_initial && f->history_index == 0) {  // the baseline: the serial run stopped before the loop
+    ClosedLoopResult early;
+    early.T_initial = *T_initial;
+    early.converged = false;
+    early.diagnostics = f->failure;
+    return early;
+  }
+  res.evaluations.resize(patch_copies(plant, index, f, [&](std::size_t i) -> PlantEvaluation& { return res.evaluations[i]; }));
+  if (f) {  // an iterate: the serial loop stopped there (res.setup has run further: not meaningful)
+    res.records.clear();
+    return fail(f->failure);
+  }
+  if (loop_failure) return fail(*loop_failure);
   return res;
 }
 
@@ -507,13 +793,23 @@ ContinuedLoop continue_loop(NonlinearPlant& plant, ControlSetup& setup, const Ei
   ClosedLoopOptions dummy;
   control::HhcLoop loop(*setup.identifier, *setup.controller,
                         loop_options(dummy, measurement_size(plant.options().objective), plant.options().inputs.size()));
-  RecordingPlant rp{&plant, out, nullptr};
+  const std::size_t start = out->size();
+  std::vector<std::size_t> index;
+  RecordingPlant rp{&plant, out, &index, nullptr, 0};
   ContinuedLoop c;
+  ConcurrentFloquet concurrent(plant);  // as in run_closed_loop
   try {
     c.records = loop.run(std::ref(rp), theta_deg, iterations);
   } catch (const Failed& f) {
     c.converged = false;
     c.diagnostics = f.f;
+  }
+  const auto f = concurrent.end();
+  out->resize(start + patch_copies(plant, index, f, [&](std::size_t i) -> PlantEvaluation& { return (*out)[start + i]; }));
+  if (f) {
+    c.records.clear();
+    c.converged = false;
+    c.diagnostics = f->failure;
   }
   return c;
 }

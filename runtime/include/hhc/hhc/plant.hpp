@@ -25,6 +25,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -132,12 +133,22 @@ struct ExactTransferInfo {
   int response_iterations = 0;
 };
 
+// A Floquet analysis run concurrently (NonlinearPlant::end_concurrent_floquet) that failed: the
+// evaluation history()[history_index] as it was when the analysis was queued, and its failure.
+struct ConcurrentFailure {
+  std::size_t history_index = 0;
+  PlantFailure failure;
+};
+
 class NonlinearPlant {
  public:
   // rotor: the modes and models of the tuned rotor (hhc::analysis::RotorAnalysis; it must outlive
   // the plant). trimmed: mu, lambda, theta0, theta1s, theta1c (radians; its hhc part is ignored).
   // The model is the rotor's at trimmed.theta0 on the case's discretization.
   NonlinearPlant(const response::ModelSource& rotor, const response::Controls& trimmed, PlantOptions options);
+  ~NonlinearPlant();
+  NonlinearPlant(const NonlinearPlant&) = delete;
+  NonlinearPlant& operator=(const NonlinearPlant&) = delete;
 
   // The response for the command theta (degrees): converged, it is appended to history(); not
   // converged, the result has converged = false and the diagnostics (and is not in history()).
@@ -165,19 +176,44 @@ class NonlinearPlant {
   // change the responses (the analysis follows the converged response) nor the warm-start chain.
   void set_floquet(bool on) { opt_.response.floquet = on; }
 
+  // Concurrent Floquet analyses (docs/hhc.md "Threads"). Between begin_concurrent_floquet() and
+  // end_concurrent_floquet(), when options().response.threads > 1, the evaluations' Floquet analysis
+  // is the full linearization's (unsteady aerodynamics, Linearization::full) and no re-trim is set,
+  // evaluate() returns after the response and the hub loads with `floquet` still empty and queues
+  // the analysis (one thread, the response it follows copied) for threads - 1 worker threads; the
+  // next response, which starts from the previous one's y and never from its exponents, runs
+  // meanwhile (with one thread while analyses are pending, else with options().response.threads).
+  // Nothing else differs: the analysis is a function of the converged response alone, so every
+  // number is that of the serial evaluate(). end_concurrent_floquet() runs the queued analyses on
+  // the calling thread too, waits for all, writes the exponents into history() (and adds their
+  // wall time to time_s) and returns the failure of the first evaluation whose analysis failed,
+  // if any: the serial evaluate() would have returned that evaluation as not converged and the
+  // caller would have stopped there, so history() is cut before it and the warm start and
+  // responses() are put back to what they were after it (copies of evaluations taken meanwhile
+  // must be patched by the caller: the open-loop and closed-loop functions below do). The pair
+  // nests (only the outermost end tears the threads down; every end waits and reports). With one
+  // thread both are no-ops (end returns nullopt).
+  void begin_concurrent_floquet();
+  std::optional<ConcurrentFailure> end_concurrent_floquet();
+
   const response::Controls& trim() const { return trim_; }
   const std::vector<PlantEvaluation>& history() const { return history_; }
-  void clear_history() { history_.clear(); }
+  void clear_history();
   const PlantOptions& options() const { return opt_; }
   int responses() const { return responses_; }
+
+  struct FloquetJob;    // plant.cpp
+  class FloquetQueue;   // plant.cpp
 
  private:
   void build_models();
   Eigen::VectorXd physical_theta_deg(const Eigen::VectorXd& theta_deg) const;  // printed convention
   response::Controls controls_at(const Eigen::VectorXd& physical_theta_deg) const;
   // A warm-started response; false (and `failure`) when it does not converge.
+  // deferred: the full linearization's Floquet analysis is left to this job (its options set).
   bool solve(const response::Controls& controls, const Eigen::VectorXd& theta_deg, response::ResponseResult& r,
-             PlantFailure& failure);
+             PlantFailure& failure, FloquetJob* deferred = nullptr);
+  bool full_floquet_due() const;  // the response's Floquet analysis is the full linearization's
   const response::ModelSource* rotor_;
   const Case& case_;
   response::Controls trim_;
@@ -188,6 +224,11 @@ class NonlinearPlant {
   std::vector<PlantEvaluation> history_;
   PlantEvaluation failed_;  // the last evaluation that did not converge
   int responses_ = 0;
+  // Concurrent Floquet analyses (begin_concurrent_floquet): the scope depth, the worker threads
+  // (null outside a scope or with one thread) and the analyses queued since the last end, in order.
+  int concurrent_depth_ = 0;
+  std::unique_ptr<FloquetQueue> queue_;
+  std::vector<std::shared_ptr<FloquetJob>> jobs_;
 };
 
 // ---------------------------------------------------------------------------------------------
