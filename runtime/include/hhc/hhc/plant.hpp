@@ -152,6 +152,7 @@ class NonlinearPlant {
 
   // The response for the command theta (degrees): converged, it is appended to history(); not
   // converged, the result has converged = false and the diagnostics (and is not in history()).
+  // Inside begin/end_concurrent_floquet with threads, `floquet` is filled in later (see there).
   const PlantEvaluation& evaluate(const Eigen::VectorXd& theta_deg);
 
   // Exact T = dZ/dtheta (per degree) at theta_base from the sensitivity of the periodic solution
@@ -327,7 +328,7 @@ struct ClosedLoopResult {
   std::vector<control::IterationRecord> records;  // records[0] = baseline (theta = 0)
   std::vector<PlantEvaluation> evaluations;       // one per record (same order)
   std::vector<PlantEvaluation> increments;        // the 6 responses of the initial T (no Floquet exponents)
-  ControlSetup setup;                             // identifier + controller, for continue_loop
+  ControlSetup setup;                             // identifier + controller, for continue_loop (converged only)
   double noise_scale = 1.0;                       // factor applied to the Kalman variances
 };
 
