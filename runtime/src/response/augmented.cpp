@@ -4,6 +4,7 @@
 
 #include "hhc/response/branches.hpp"
 #include "hhc/response/floquet_integrator.hpp"
+#include "hhc/parallel.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -349,12 +350,23 @@ struct FloquetData {
   double cur_psi = std::numeric_limits<double>::quiet_NaN();  // azimuth of `cur` (table only)
 
   void blocks_at(double psi, AugmentedBlocks& b) {
+    compute_blocks(psi, b);
+    ++evals;
+  }
+  // The same without the count: safe to call from several threads.
+  void compute_blocks(double psi, AugmentedBlocks& b) const {
     Eigen::VectorXd a, ad, add, h;
     y->eval(psi, &a, &ad, &add);
     H->eval(psi, &h, nullptr, nullptr);
     const std::vector<double> Hv(h.data(), h.data() + h.size());
     augmented_blocks(*model, a, ad, add, psi, *controls, Hv, opt->jacobian, opt->fd_step, b);
-    ++evals;
+  }
+  // The blocks at psi_j = 2 pi j / N, j = 0 .. N - 1, on `threads` threads.
+  std::vector<AugmentedBlocks> blocks_uniform(int N, int threads) {
+    std::vector<AugmentedBlocks> bs(static_cast<std::size_t>(N));
+    parallel_for(threads, N, [&](int j) { compute_blocks(2 * M_PI * j / N, bs[static_cast<std::size_t>(j)]); });
+    evals += N;
+    return bs;
   }
   static void axpy(AugmentedBlocks& acc, const AugmentedBlocks& b, double f) {
     acc.Kq += f * b.Kq;
@@ -368,14 +380,14 @@ struct FloquetData {
     z.Gq = Eigen::MatrixXd::Zero(b.Gq.rows(), b.Gq.cols());
     z.Qydd = Eigen::MatrixXd::Zero(b.Qydd.rows(), b.Qydd.cols());
   }
-  void build_table(int N) {
+  void build_table(int N, int threads) {
     table_n = N;
     const int nh = (N - 1) / 2;
-    AugmentedBlocks b;
+    const std::vector<AugmentedBlocks> bs = blocks_uniform(N, threads);
     table.assign(static_cast<std::size_t>(2 * nh + 1), AugmentedBlocks{});
     for (int j = 0; j < N; ++j) {
       const double psi = 2 * M_PI * j / N;
-      blocks_at(psi, b);
+      const AugmentedBlocks& b = bs[static_cast<std::size_t>(j)];
       if (j == 0)
         for (auto& t : table) zero_like(t, b);
       axpy(table[0], b, 1.0 / N);
@@ -388,7 +400,6 @@ struct FloquetData {
   // The table packed column by column (entry h = one column of all block entries) so that an
   // evaluation is one matrix-vector product.
   Eigen::MatrixXd packed;
-  Eigen::VectorXd trig, packed_at;
   void pack_table() {
     const AugmentedBlocks& b = table[0];
     const Eigen::Index len = b.Kq.size() + b.P.size() + b.Gq.size() + b.Qydd.size();
@@ -411,12 +422,19 @@ struct FloquetData {
     }
     if (psi == cur_psi) return;  // the same azimuth again (the structured integrator's stages)
     cur_psi = psi;
+    blocks_into(psi, cur);
+  }
+  // The tabulated blocks at psi into out. The structured integrator's passes (N, 2N, 4N, ... steps)
+  // meet the same azimuths again: an azimuth already interpolated (the same double) is taken from
+  // the cache, bit for bit. With `concurrent` (the column blocks of a pass on several threads) the
+  // cache is only read, and every azimuth must have been prefetched.
+  void blocks_into(double psi, AugmentedBlocks& out) {
     const double* v = nullptr;
+    thread_local std::vector<double> scratch;
     if (cache_points) {
-      // The structured integrator's passes (N, 2N, 4N, ... steps) meet the same azimuths again: an
-      // azimuth already interpolated (the same double) is taken from the cache, bit for bit.
       const auto it = cache.find(psi);
       if (it != cache.end()) v = column(it->second);
+      else if (concurrent) throw std::logic_error("augmented Floquet: an azimuth the pass did not prepare");
       else {
         const Eigen::Index k = append(1);
         cache.emplace(psi, k);
@@ -424,12 +442,17 @@ struct FloquetData {
         v = column(k);
       }
     } else {
-      packed_at.resize(packed.rows());
-      interpolate(psi, packed_at.data());
-      v = packed_at.data();
+      scratch.resize(static_cast<std::size_t>(packed.rows()));
+      interpolate(psi, scratch.data());
+      v = scratch.data();
     }
+    const AugmentedBlocks& t = table[0];
+    out.Kq.resize(t.Kq.rows(), t.Kq.cols());
+    out.P.resize(t.P.rows(), t.P.cols());
+    out.Gq.resize(t.Gq.rows(), t.Gq.cols());
+    out.Qydd.resize(t.Qydd.rows(), t.Qydd.cols());
     Eigen::Index o = 0;
-    for (Eigen::MatrixXd* M : {&cur.Kq, &cur.P, &cur.Gq, &cur.Qydd}) {
+    for (Eigen::MatrixXd* M : {&out.Kq, &out.P, &out.Gq, &out.Qydd}) {
       Eigen::Map<Eigen::VectorXd>(M->data(), M->size()) = Eigen::Map<const Eigen::VectorXd>(v + o, M->size());
       o += M->size();
     }
@@ -454,8 +477,9 @@ struct FloquetData {
     for (std::size_t j = 0; j < miss.size(); ++j) cache.emplace(miss[j], k0 + static_cast<Eigen::Index>(j));
   }
   // The packed blocks at psi from the table, into out (packed.rows() entries).
-  void interpolate(double psi, double* out) {
+  void interpolate(double psi, double* out) const {
     const int nh = (table_n - 1) / 2;
+    thread_local Eigen::VectorXd trig;
     trig.resize(2 * nh + 1);
     trig(0) = 1.0;
     for (int h = 1; h <= nh; ++h) trig(2 * h - 1) = std::cos(h * psi), trig(2 * h) = std::sin(h * psi);
@@ -467,10 +491,11 @@ struct FloquetData {
     thread_local std::vector<double> s;
     return s;
   }
-  double* column(Eigen::Index k) { return store().data() + k * packed.rows(); }
-  // Room for `count` more columns; the index of the first.
+  std::vector<double>* buf = &store();  // the store of the thread that runs the analysis
+  double* column(Eigen::Index k) const { return buf->data() + k * packed.rows(); }
+  // Room for `count` more columns; the index of the first (not concurrently).
   Eigen::Index append(Eigen::Index count) {
-    std::vector<double>& s = store();
+    std::vector<double>& s = *buf;
     const auto need = static_cast<std::size_t>((stored + count) * packed.rows());
     if (s.size() < need) s.resize(std::max(need, 2 * s.size()));
     const Eigen::Index k = stored;
@@ -479,6 +504,7 @@ struct FloquetData {
   }
   Eigen::Index stored = 0;
   bool cache_points = false;  // the structured integrator only (CVODE's azimuths do not repeat)
+  bool concurrent = false;    // the integrator's column blocks on several threads (cache read only)
   std::unordered_map<double, Eigen::Index> cache;  // azimuth -> column of store()
 };
 
@@ -510,7 +536,8 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   if (d.aero.empty()) throw std::invalid_argument("augmented_floquet: the model has no aerodynamic states");
   const int m = model.modes(), ns = static_cast<int>(d.aero.size()), n = 2 * m + 2 * ns;
   d.n = n;
-  if (opt.tabulate > 0) d.build_table(opt.tabulate | 1), d.pack_table();
+  const int threads = std::max(1, opt.threads);
+  if (opt.tabulate > 0) d.build_table(opt.tabulate | 1, threads), d.pack_table();
   double tol = std::max(opt.rtol_min, rtol);
   bool ok = true;
   const bool lawson8 = opt.augmented_integrator == ResponseOptions::AugmentedIntegrator::lawson8;
@@ -533,12 +560,20 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
       }
       As.bottomRows(m) = Km;
     }
-    Eigen::MatrixXd top;
     if (d.cache_points) S.prepare = [&](const std::vector<double>& psi) { d.prefetch(psi); };
+    // Column blocks on several threads (Lawson-DOP853 with the table): apply_N reads the prefetched
+    // cache only and keeps its blocks per thread; the exponentials are all formed in prepare_exp.
+    S.threads = lawson8 && d.cache_points ? std::max(1, opt.threads) : 1;
+    d.concurrent = S.threads > 1;
     S.apply_N = [&](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) {
-      d.at(psi);
-      ++d.rhs;
-      augmented_apply_coupling(d.cur, d.aero, X, Y);
+      if (d.concurrent) {
+        thread_local AugmentedBlocks b;
+        d.blocks_into(psi, b);
+        augmented_apply_coupling(b, d.aero, X, Y);
+      } else {
+        d.at(psi);
+        augmented_apply_coupling(d.cur, d.aero, X, Y);
+      }
       Y.topRows(2 * m).noalias() -= As * X.topRows(2 * m);
     };
     // exp(A0 tau) for every tau the integrator uses (Lawson RK4: h/2; Lawson-DOP853: +-c_i h and h, per
@@ -551,30 +586,39 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
       std::vector<double> p, q;
     };
     std::vector<ExpA0> exps;
-    S.apply_exp_A0 = [&](double tau, Eigen::MatrixXd& X) {
-      const ExpA0* ex = nullptr;
+    auto exp_at = [&](double tau) -> const ExpA0* {
       for (const ExpA0& e : exps)
-        if (e.tau == tau) {
-          ex = &e;
-          break;
-        }
-      if (!ex) {
-        ExpA0 e;
-        e.tau = tau;
-        e.Es = (As * tau).exp();
-        e.p.resize(static_cast<std::size_t>(2 * ns));
-        e.q.resize(static_cast<std::size_t>(2 * ns));
-        for (int s = 0; s < ns; ++s) {
-          const auto& a = d.aero[static_cast<std::size_t>(s)];
-          Eigen::Matrix2d A0;
-          A0 << 0.0, 1.0, a.a21, a.a22;
-          const Eigen::Matrix2d Et = (A0 * tau).exp();
-          const auto k = static_cast<std::size_t>(2 * s);
-          e.p[k] = Et(0, 0), e.p[k + 1] = Et(1, 1), e.q[k] = Et(0, 1), e.q[k + 1] = Et(1, 0);
-        }
-        exps.push_back(std::move(e));
-        ex = &exps.back();
+        if (e.tau == tau) return &e;
+      return nullptr;
+    };
+    auto add_exp = [&](double tau) {
+      ExpA0 e;
+      e.tau = tau;
+      e.Es = (As * tau).exp();
+      e.p.resize(static_cast<std::size_t>(2 * ns));
+      e.q.resize(static_cast<std::size_t>(2 * ns));
+      for (int s = 0; s < ns; ++s) {
+        const auto& a = d.aero[static_cast<std::size_t>(s)];
+        Eigen::Matrix2d A0;
+        A0 << 0.0, 1.0, a.a21, a.a22;
+        const Eigen::Matrix2d Et = (A0 * tau).exp();
+        const auto k = static_cast<std::size_t>(2 * s);
+        e.p[k] = Et(0, 0), e.p[k + 1] = Et(1, 1), e.q[k] = Et(0, 1), e.q[k + 1] = Et(1, 0);
       }
+      exps.push_back(std::move(e));
+      return &exps.back();
+    };
+    S.prepare_exp = [&](const std::vector<double>& taus) {
+      for (double tau : taus)
+        if (!exp_at(tau)) add_exp(tau);
+    };
+    S.apply_exp_A0 = [&](double tau, Eigen::MatrixXd& X) {
+      const ExpA0* ex = exp_at(tau);
+      if (!ex) {
+        if (d.concurrent) throw std::logic_error("augmented Floquet: an exponential the pass did not prepare");
+        ex = add_exp(tau);
+      }
+      thread_local Eigen::MatrixXd top;
       top = X.topRows(2 * m);
       X.topRows(2 * m).noalias() = ex->Es * top;
       const double* p = ex->p.data();
@@ -595,6 +639,8 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
     out.transition = lawson8 ? monodromy_lawson8(S, mo, &info) : monodromy_lawson4(S, mo, &info);
     out.steps = info.steps;
     out.error_estimate = info.error_estimate;
+    d.rhs = info.evaluations;  // the products N X of the passes (apply_N is called once per column block)
+    out.column_blocks = S.threads > 1 ? static_cast<int>(partition(n, S.threads, 4).size()) - 1 : 1;
     for (Eigen::Index i = 0; i < out.transition.size(); ++i)
       if (!std::isfinite(out.transition.data()[i])) ok = false;
     if (!ok) out.failure = "the structured integration of the augmented transition matrix is not finite";
@@ -632,14 +678,19 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   if (!ok) return false;
 
   // psi-averaged augmented matrix: frequency branches, and the estimate for unresolved multipliers.
+  // With several threads the 16 azimuths run concurrently and so do the two eigen-analyses and the two
+  // labellings below (each computes what it computes serially; the sum is taken in the serial order).
   const int NB = 16;
   Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(n, n);
-  AugmentedBlocks b;
-  for (int j = 0; j < NB; ++j) {
-    d.blocks_at(2 * M_PI * j / NB, b);
-    Abar += augmented_matrix(b, d.aero) / NB;
+  {
+    const std::vector<AugmentedBlocks> bs = d.blocks_uniform(NB, threads);
+    for (int j = 0; j < NB; ++j) Abar += augmented_matrix(bs[static_cast<std::size_t>(j)], d.aero) / NB;
   }
-  Eigen::EigenSolver<Eigen::MatrixXd> es(out.transition), eb(Abar);
+  Eigen::EigenSolver<Eigen::MatrixXd> es, eb;
+  parallel_for(std::min(threads, 2), 2, [&](int k) {
+    if (k == 0) es.compute(out.transition);
+    else eb.compute(Abar);
+  });
   const Eigen::VectorXcd L = es.eigenvalues(), lb = eb.eigenvalues();
   const std::vector<double> sx = aero_x(d.aero);
   // A multiplier is known to (integration tolerance) x ||Phi|| absolutely: resolved (relative
@@ -653,10 +704,11 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
                        out.transition.cwiseAbs().rowwise().sum().maxCoeff();
   std::vector<bool> unresolved(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) unresolved[static_cast<std::size_t>(j)] = std::abs(L(j)) < resolve_floor;
-  std::vector<AugmentedExponent> all;
-  label_exponents(es.eigenvectors(), m, ns, labels, sx, all, &unresolved);
-  std::vector<AugmentedExponent> avg;
-  label_exponents(eb.eigenvectors(), m, ns, labels, sx, avg);
+  std::vector<AugmentedExponent> all, avg;
+  parallel_for(std::min(threads, 2), 2, [&](int k) {
+    if (k == 0) label_exponents(es.eigenvectors(), m, ns, labels, sx, all, &unresolved);
+    else label_exponents(eb.eigenvectors(), m, ns, labels, sx, avg);
+  });
   for (int i = 0; i < n; ++i) {
     if (!avg[static_cast<std::size_t>(i)].structural) continue;
     FloquetExponent e = avg[static_cast<std::size_t>(i)];
