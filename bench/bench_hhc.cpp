@@ -16,8 +16,9 @@
 // i.e. the modes at the trimmed collective, and T), loop_ms; responses
 // (converged periodic responses); the final N_b/rev peak-to-peak of the three hub shears in percent of
 // the baseline (vt_pct, lt_pct, ln_pct), so that the two T's are compared at their outcome too.
-// The *_Threads2 variants run the plant with ResponseOptions::threads = 2 (the Floquet analyses beside
-// the next responses, docs/hhc.md "Threads"; the trim stays on one thread): their counters are WALL
+// The *_Threads2 variants run the plant and the trim with ResponseOptions::threads = 2 (the plant's
+// Floquet analyses beside the next responses, docs/hhc.md "Threads"; *_InTurn: each analysis in its
+// turn on both threads, PlantOptions::concurrent_floquet false): their counters are WALL
 // ms (the process's CPU time counts both threads) and the benchmark's time is real time; run them
 // pinned to two cores (taskset -c 0,1) against the serial ones on one (taskset -c 0). Their result
 // counters (responses, *_pct) are those of the serial variants, bit for bit. process_cpu_ms: the CPU
@@ -64,7 +65,8 @@ const Fixture& fixture() {
 enum class Transfer { increments, exact };
 
 void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transfer,
-              response::PeriodicSolver solver = response::PeriodicSolver::quasilinearization, int threads = 1) {
+              response::PeriodicSolver solver = response::PeriodicSolver::quasilinearization, int threads = 1,
+              bool concurrent_floquet = true) {
   const auto& f = fixture();
   // Serial: CPU time of the process; threaded: wall time.
   const auto now = threads > 1 ? wall_now : cpu_now;
@@ -79,6 +81,7 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
     trim::FullTrimOptions fo;
     fo.model.aero = aero;
     fo.response.solver = solver;
+    fo.response.threads = threads;
     const auto t = f.rotor.trim(analysis::TrimMethod::full, mu, fo);
     if (!t.converged) {
       state.SkipWithError(("trim did not converge: " + t.failure).c_str());
@@ -91,6 +94,7 @@ void hhc_loop(benchmark::State& state, response::AeroModel aero, Transfer transf
     po.response.tolerance = 1e-6;
     po.response.solver = solver;
     po.response.threads = threads;
+    po.concurrent_floquet = concurrent_floquet;
     po.objective = hhcloop::Objective::shears;
     hhcloop::ClosedLoopOptions lo;  // the CLI defaults: fixed-gain, global, later noise, lambda 1
     lo.controller = hhcloop::ControllerKind::fixed_gain;
@@ -151,6 +155,10 @@ void BM_HHC_Increments_Quasisteady_HB_Threads2(benchmark::State& s) {
 void BM_HHC_Increments_Unsteady_HB_Threads2(benchmark::State& s) {
   hhc_loop(s, response::AeroModel::unsteady, Transfer::increments, response::PeriodicSolver::harmonic_balance, 2);
 }
+// Two threads, each Floquet analysis in its turn on both (PlantOptions::concurrent_floquet false).
+void BM_HHC_Increments_Unsteady_HB_Threads2_InTurn(benchmark::State& s) {
+  hhc_loop(s, response::AeroModel::unsteady, Transfer::increments, response::PeriodicSolver::harmonic_balance, 2, false);
+}
 void BM_HHC_Increments_Unsteady_Threads2(benchmark::State& s) {
   hhc_loop(s, response::AeroModel::unsteady, Transfer::increments, response::PeriodicSolver::quasilinearization, 2);
 }
@@ -166,5 +174,6 @@ BENCHMARK(BM_HHC_Increments_Quasisteady_HB)->Unit(benchmark::kMillisecond)->Iter
 BENCHMARK(BM_HHC_Increments_Unsteady_HB)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_HHC_Increments_Quasisteady_HB_Threads2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 BENCHMARK(BM_HHC_Increments_Unsteady_HB_Threads2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_HHC_Increments_Unsteady_HB_Threads2_InTurn)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 BENCHMARK(BM_HHC_Increments_Unsteady_Threads2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 BENCHMARK_MAIN();

@@ -399,7 +399,7 @@ const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg
   const response::Controls ctl = controls_at(physical);
   // Inside begin_concurrent_floquet with threads: the full linearization's analysis is queued.
   std::shared_ptr<FloquetJob> job;
-  if (concurrent_depth_ > 0 && opt_.response.threads > 1 && !opt_.retrim && full_floquet_due()) {
+  if (concurrent_depth_ > 0 && opt_.concurrent_floquet && opt_.response.threads > 1 && !opt_.retrim && full_floquet_due()) {
     job = std::make_shared<FloquetJob>();
     job->had_previous = have_previous_;
     job->previous = previous_;

@@ -88,6 +88,10 @@ struct PlantOptions {
   response::Linearization linearization = response::Linearization::full;
   Objective objective = Objective::shears;
   bool warm_start = true;              // start each response from the previous converged one
+  // With response.threads > 1: the full linearization's Floquet analyses beside the next responses
+  // (NonlinearPlant::begin_concurrent_floquet, docs/hhc.md "Threads"); false: each analysis in its
+  // turn, on all the threads. The same results either way.
+  bool concurrent_floquet = true;
   // The control vector theta (degrees): the six HHC inputs of 6.92 by default, or any set of HHC
   // components and IBC harmonics. The convention above flips only the HHC cosine components.
   control::ControlInputSet inputs = control::ControlInputSet::hhc();
