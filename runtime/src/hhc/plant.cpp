@@ -183,8 +183,9 @@ struct NonlinearPlant::FloquetJob {
 // own results, so which thread runs it does not matter).
 class NonlinearPlant::FloquetQueue {
  public:
-  explicit FloquetQueue(int workers) {
-    for (int i = 0; i < workers; ++i) {
+  // threads: the plant's; threads - 1 workers.
+  explicit FloquetQueue(int threads) : threads_count_(threads) {
+    for (int i = 0; i < threads - 1; ++i) {
       try {
         threads_.emplace_back([this] { work(); });
       } catch (const std::system_error&) {
@@ -218,12 +219,16 @@ class NonlinearPlant::FloquetQueue {
   // Runs queued jobs on the calling thread too until none is queued or running.
   void drain() {
     std::unique_lock<std::mutex> lock(m_);
+    draining_ = true;  // no more jobs will come
     for (;;) {
       if (!queue_.empty()) {
         run_front(lock);
         continue;
       }
-      if (running_ == 0) return;
+      if (running_ == 0) {
+        draining_ = false;
+        return;
+      }
       done_.wait(lock);
     }
   }
@@ -232,6 +237,9 @@ class NonlinearPlant::FloquetQueue {
   void run_front(std::unique_lock<std::mutex>& lock) {
     std::shared_ptr<FloquetJob> job = std::move(queue_.front());
     queue_.pop_front();
+    // The last job while nothing else runs or will come: on all the threads (the analysis is
+    // bitwise the same for every thread count), the other threads being idle.
+    if (draining_ && queue_.empty() && running_ == 0) job->ro.threads = threads_count_;
     ++running_;
     lock.unlock();
     job->run();  // never throws
@@ -252,6 +260,8 @@ class NonlinearPlant::FloquetQueue {
   std::deque<std::shared_ptr<FloquetJob>> queue_;
   int running_ = 0;
   bool stop_ = false;
+  bool draining_ = false;
+  int threads_count_;
   std::vector<std::thread> threads_;
 };
 
@@ -424,7 +434,7 @@ const PlantEvaluation& NonlinearPlant::evaluate(const Eigen::VectorXd& theta_deg
     job->r = std::move(r);
     job->history_index = history_.size();
     job->theta_deg = theta_deg;
-    if (!queue_) queue_ = std::make_unique<FloquetQueue>(opt_.response.threads - 1);
+    if (!queue_) queue_ = std::make_unique<FloquetQueue>(opt_.response.threads);
     jobs_.push_back(job);
     queue_->push(std::move(job));
   }

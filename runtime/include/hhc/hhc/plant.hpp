@@ -185,7 +185,8 @@ class NonlinearPlant {
   // end_concurrent_floquet(), when options().response.threads > 1, the evaluations' Floquet analysis
   // is the full linearization's (unsteady aerodynamics, Linearization::full) and no re-trim is set,
   // evaluate() returns after the response and the hub loads with `floquet` still empty and queues
-  // the analysis (one thread, the response it follows copied) for threads - 1 worker threads; the
+  // the analysis (one thread, the response it follows copied; the last one left at the end on all
+  // threads when nothing else runs) for threads - 1 worker threads; the
   // next response, which starts from the previous one's y and never from its exponents, runs
   // meanwhile (with one thread while analyses are pending, else with options().response.threads).
   // Nothing else differs: the analysis is a function of the converged response alone, so every
