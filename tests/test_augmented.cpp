@@ -16,6 +16,7 @@
 #include <set>
 
 #include "hhc/constants.hpp"
+#include "hhc/parallel.hpp"
 #include "hhc/response/augmented.hpp"
 #include "hhc/response/hover.hpp"
 #include "hhc/response/periodic.hpp"
@@ -490,9 +491,13 @@ TEST(Augmented, ThreadedColumnBlocksAreBitwiseTheSerialAnalysis) {
       ResponseOptions rt = ro;
       rt.threads = threads;
       AugmentedFloquet ft;
+      const long workers_before = worker_ranges_run();
       ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rt, next_rtol(p, rt), s.labels, ft)) << ft.failure;
       EXPECT_EQ(f1.column_blocks, 1);
-      EXPECT_EQ(ft.column_blocks, threads);  // the threaded passes ran (92 columns: 7 blocks of multiples of 4 exist)
+      // The threaded passes ran: 92 columns make at most 3 blocks of >= 24 columns (lawson8_column_blocks).
+      EXPECT_EQ(ft.column_blocks, std::min(threads, 3));
+      const long workers = worker_ranges_run();
+      EXPECT_GT(workers, workers_before);  // on threads of their own
       EXPECT_EQ(ft.steps, f1.steps);
       EXPECT_EQ(ft.rhs_evaluations, f1.rhs_evaluations);
       EXPECT_EQ(ft.error_estimate, f1.error_estimate);
@@ -506,8 +511,8 @@ TEST(Augmented, ThreadedColumnBlocksAreBitwiseTheSerialAnalysis) {
       // The exponents and their labels (the eigen-analyses and labellings run concurrently too).
       ASSERT_EQ(ft.structural.size(), f1.structural.size());
       for (std::size_t k = 0; k < f1.structural.size(); ++k) {
-        EXPECT_EQ(ft.structural[k].real, f1.structural[k].real);
-        EXPECT_EQ(ft.structural[k].imag, f1.structural[k].imag);
+        EXPECT_EQ(std::memcmp(&ft.structural[k].real, &f1.structural[k].real, sizeof(double)), 0);
+        EXPECT_EQ(std::memcmp(&ft.structural[k].imag, &f1.structural[k].imag, sizeof(double)), 0);
         EXPECT_EQ(ft.structural[k].participation, f1.structural[k].participation);
         EXPECT_EQ(ft.structural[k].mode, f1.structural[k].mode);
       }

@@ -233,10 +233,14 @@ void check_point(const Point& p, PeriodicSolver solver) {
   for (int threads : {2, 3}) {
     const std::string w = what + ", " + std::to_string(threads) + " threads";
     ro.threads = threads;
+    const long w0 = worker_ranges_run();
     const ResponseResult rt = solve_periodic(*mm.model, c, ro, mm.labels, nullptr, mm.weights);
+    EXPECT_GT(worker_ranges_run(), w0) << w << ": no range ran on a thread of its own";
     expect_same_response(r1, rt, w);
     ho.threads = threads;
+    const long w1 = worker_ranges_run();
     expect_same_loads(h1, hubloads::compute_hub_loads(s.c, *mm.model, c, rt, ho), w + ", hub loads");
+    EXPECT_GT(worker_ranges_run(), w1) << w << ": the hub loads ran on one thread";
     // The report's 16-point hub quadrature (another model, Fourier-series acceleration).
     analysis::ResponseSolution s1, st;
     s1.controls = st.controls = c;

@@ -11,18 +11,40 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <exception>
 #include <functional>
 #include <system_error>
 #include <thread>
 #include <vector>
 
+#ifdef __linux__
+#include <sched.h>
+#endif
+
 namespace hhc {
 
-// The machine's hardware threads (1 if it cannot tell).
+// The hardware threads this process may run on: the CPUs of its affinity mask on Linux (so
+// `taskset` and a container's CPU set count), else std::thread::hardware_concurrency; 1 if it
+// cannot tell.
 inline int hardware_threads() {
+#ifdef __linux__
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return n;
+  }
+#endif
   const unsigned h = std::thread::hardware_concurrency();
   return h == 0 ? 1 : static_cast<int>(h);
+}
+
+// How many ranges parallel_ranges has run on threads of its own since the process started (for the
+// tests: that a threaded path did run on another thread).
+inline std::atomic<long>& worker_ranges_run() {
+  static std::atomic<long> n{0};
+  return n;
 }
 
 // The boundaries of `parts` contiguous ranges of [0, count): range p is [b[p], b[p + 1]), each a
@@ -62,9 +84,14 @@ inline void parallel_ranges(int threads, int count, const std::function<void(int
   };
   std::vector<std::thread> pool;
   std::vector<std::size_t> serial;
+  pool.reserve(parts);  // no allocation once a thread runs (a throw would destroy a joinable thread)
+  serial.reserve(parts);
   for (std::size_t p = 1; p < parts; ++p) {
     try {
-      pool.emplace_back(run, p);
+      pool.emplace_back([&run, p] {
+        ++worker_ranges_run();
+        run(p);
+      });
     } catch (const std::system_error&) {
       serial.push_back(p);
     }

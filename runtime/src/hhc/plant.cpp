@@ -281,7 +281,8 @@ std::optional<ConcurrentFailure> NonlinearPlant::end_concurrent_floquet() {
       history_.resize(j->history_index);
       have_previous_ = j->had_previous;
       previous_ = j->previous;
-      responses_ = j->responses_before + 1;
+      // The serial run counted the response when the analysis returned a failure, not when it threw.
+      responses_ = j->responses_before + (j->error ? 0 : 1);
       if (j->error) std::rethrow_exception(j->error);
       ConcurrentFailure f;
       f.history_index = j->history_index;

@@ -564,7 +564,7 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
     // Column blocks on several threads (Lawson-DOP853 with the table): apply_N reads the prefetched
     // cache only and keeps its blocks per thread; the exponentials are all formed in prepare_exp.
     S.threads = lawson8 && d.cache_points ? std::max(1, opt.threads) : 1;
-    d.concurrent = S.threads > 1;
+    d.concurrent = lawson8_column_blocks(n, S.threads).size() > 2;
     S.apply_N = [&](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) {
       if (d.concurrent) {
         thread_local AugmentedBlocks b;
@@ -640,7 +640,7 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
     out.steps = info.steps;
     out.error_estimate = info.error_estimate;
     d.rhs = info.evaluations;  // the products N X of the passes (apply_N is called once per column block)
-    out.column_blocks = S.threads > 1 ? static_cast<int>(partition(n, S.threads, 4).size()) - 1 : 1;
+    out.column_blocks = lawson8 ? static_cast<int>(lawson8_column_blocks(n, S.threads).size()) - 1 : 1;
     for (Eigen::Index i = 0; i < out.transition.size(); ++i)
       if (!std::isfinite(out.transition.data()[i])) ok = false;
     if (!ok) out.failure = "the structured integration of the augmented transition matrix is not finite";

@@ -199,8 +199,10 @@ void combine(Eigen::MatrixXd& W, const Eigen::MatrixXd& X, const double* f, cons
 //   X_{n+1} = E(h) (X_n + h sum_i b_i K_i).
 // The last stage has c = 1: its term is added after the exponential (E(h) E(-h) = I), so a step
 // costs 12 products N X and 22 exponential applications.
-// The pass on columns [c0, c1) of the transition matrix (X(0) = those columns of I).
-Eigen::MatrixXd lawson8_block(const SplitPeriodicSystem& S, double h, int N, Eigen::Index c0, Eigen::Index c1) {
+// The pass on columns [c0, c1) of the transition matrix (X(0) = those columns of I); psi[12 step + i]
+// is the azimuth of stage i of the step (computed once for the pass: the prefetched doubles).
+Eigen::MatrixXd lawson8_block(const SplitPeriodicSystem& S, double h, int N, const std::vector<double>& psi,
+                              Eigen::Index c0, Eigen::Index c1) {
   using namespace dop853;
   const int n = S.n, last = stages - 1;
   const Eigen::Index nc = c1 - c0;
@@ -210,8 +212,8 @@ Eigen::MatrixXd lawson8_block(const SplitPeriodicSystem& S, double h, int N, Eig
   double f[stages];
   const Eigen::MatrixXd* terms[stages];
   for (int step = 0; step < N; ++step) {
-    const double t = step * h;
-    S.apply_N(t, X, K[0]);
+    const double* at = psi.data() + static_cast<std::size_t>(stages) * static_cast<std::size_t>(step);
+    S.apply_N(at[0], X, K[0]);
     int e = 0;
     for (int i = 1; i < stages; ++i) {
       int nt = 0;
@@ -219,7 +221,7 @@ Eigen::MatrixXd lawson8_block(const SplitPeriodicSystem& S, double h, int N, Eig
       combine(W, X, f, terms, nt);
       S.apply_exp_A0(c[i] * h, W);
       Eigen::MatrixXd& Ki = i == last ? Y : K[static_cast<std::size_t>(i)];
-      S.apply_N(t + c[i] * h, W, Ki);
+      S.apply_N(at[i], W, Ki);
       if (i != last) S.apply_exp_A0(-c[i] * h, Ki);
     }
     int nt = 0;
@@ -242,16 +244,14 @@ Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long
   using namespace dop853;
   const int n = S.n;
   const double h = T / N;
-  if (S.prepare) {  // the azimuths of the loop, computed the same way
-    std::vector<double> psi;
-    psi.reserve(static_cast<std::size_t>(stages * N));
-    for (int step = 0; step < N; ++step) {
-      const double t = step * h;
-      psi.push_back(t);
-      for (int i = 1; i < stages; ++i) psi.push_back(t + c[i] * h);
-    }
-    S.prepare(psi);
+  std::vector<double> psi;  // the stage azimuths, computed once: those prepared are those used
+  psi.reserve(static_cast<std::size_t>(stages * N));
+  for (int step = 0; step < N; ++step) {
+    const double t = step * h;
+    psi.push_back(t);
+    for (int i = 1; i < stages; ++i) psi.push_back(t + c[i] * h);
   }
+  if (S.prepare) S.prepare(psi);
   if (S.prepare_exp) {  // the taus of the loop, in the order it first uses them
     std::vector<double> tau;
     for (int i = 1; i < stages; ++i) {
@@ -262,12 +262,13 @@ Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long
     S.prepare_exp(tau);
   }
   evals += static_cast<long>(stages) * N;
-  if (S.threads <= 1) return lawson8_block(S, h, N, 0, n);
-  const std::vector<int> cut = partition(n, S.threads, 4);
+  const std::vector<int> cut = lawson8_column_blocks(n, S.threads);
+  if (cut.size() <= 2) return lawson8_block(S, h, N, psi, 0, n);
   std::vector<Eigen::MatrixXd> part(cut.size() - 1);
   parallel_ranges(static_cast<int>(part.size()), static_cast<int>(part.size()), [&](int p0, int p1) {
     for (int p = p0; p < p1; ++p)
-      part[static_cast<std::size_t>(p)] = lawson8_block(S, h, N, cut[static_cast<std::size_t>(p)], cut[static_cast<std::size_t>(p) + 1]);
+      part[static_cast<std::size_t>(p)] =
+          lawson8_block(S, h, N, psi, cut[static_cast<std::size_t>(p)], cut[static_cast<std::size_t>(p) + 1]);
   });
   Eigen::MatrixXd X(n, n);
   for (std::size_t p = 0; p < part.size(); ++p) X.middleCols(cut[p], part[p].cols()) = part[p];
@@ -332,6 +333,15 @@ Eigen::MatrixXd monodromy_lawson4(const SplitPeriodicSystem& S, const MonodromyO
   }
   if (info) *info = inf;
   return result;
+}
+
+std::vector<int> lawson8_column_blocks(int n, int threads) {
+  // Blocks of at least 24 columns, starting at multiples of 8: every product of a pass then has at
+  // least 20 columns, so Eigen takes its blocked product for it as for the whole matrix (not the
+  // coefficient-based one it uses when rows + depth + columns < 20), and each column keeps its place
+  // in the product kernel's column panels (4 wide here, 8 on some targets).
+  const int parts = std::max(1, std::min(threads, n / 24));
+  return partition(n, parts, 8);
 }
 
 Eigen::MatrixXd lawson8_steps(const SplitPeriodicSystem& S, int steps, double period, long* evaluations) {

@@ -77,12 +77,12 @@ struct SplitPeriodicSystem {
   // Optional: told before a pass every tau at which that pass will call apply_exp_A0 (the same
   // doubles), so that the exponentials can be formed before it.
   std::function<void(const std::vector<double>& tau)> prepare_exp;
-  // Lawson-DOP853 only: the passes run on this many threads, each integrating a block of columns of
-  // the transition matrix (the columns evolve independently; the blocks are multiples of 4 columns,
-  // hhc::partition). apply_N and apply_exp_A0 are then called concurrently, on disjoint blocks, once
-  // prepare and prepare_exp have been called on the calling thread: they must be safe to call so. The
-  // result is bitwise that of one thread when they compute a column independently of the others
-  // (tests/test_floquet_integrator.cpp checks it on the full linearization).
+  // Lawson-DOP853 only: the passes run on up to this many threads, each integrating a block of
+  // columns of the transition matrix (the columns evolve independently; lawson8_column_blocks).
+  // apply_N and apply_exp_A0 are then called concurrently, on disjoint blocks, once prepare and
+  // prepare_exp have been called on the calling thread: they must be safe to call so. The result is
+  // bitwise that of one thread when they compute a column independently of the others
+  // (tests/test_augmented.cpp checks it on the full linearization).
   int threads = 1;
 };
 
@@ -109,6 +109,9 @@ Eigen::MatrixXd monodromy_lawson4(const SplitPeriodicSystem& system, const Monod
 // MonodromyInfo::steps is the fine pass, total_steps all passes.
 Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& system, const MonodromyOptions& options = {},
                                   MonodromyInfo* info = nullptr);
+// The column blocks of a Lawson-DOP853 pass of an n-state system on `threads` threads: the
+// boundaries b (block p = columns [b[p], b[p + 1])); a single block when threads <= 1 or n < 48.
+std::vector<int> lawson8_column_blocks(int n, int threads);
 // One Lawson-DOP853 pass of `steps` uniform steps over `period`, no error control (the method alone:
 // its order of convergence is tested on it). evaluations (optional) is increased by the products N X.
 Eigen::MatrixXd lawson8_steps(const SplitPeriodicSystem& system, int steps, double period = 2.0 * M_PI,
