@@ -102,17 +102,18 @@ void BM_ResponseFloquet_Full_Modes(benchmark::State& s) {
                    response::ResponseOptions::AugmentedIntegrator::structured, static_cast<int>(s.range(0)));
 }
 // Response + full-linearization Floquet as the product runs it (response::full_floquet after the periodic
-// solver; arg 0: quasilinearization, the default; 1: harmonic balance), the issue-15 point (6 modes,
-// 5 harmonics, the case's 5 elements x 8 Gauss points, unsteady, mu = 0.3: 92 Floquet states).
-void BM_ResponseFloquet_Full_Solver(benchmark::State& state) {
+// solver), the issue-15 point (6 modes, 5 harmonics, the case's 5 elements x 8 Gauss points, unsteady,
+// mu = 0.3: 92 Floquet states), with ResponseOptions::threads = threads.
+void full_floquet_point(benchmark::State& state, response::PeriodicSolver solver, int threads) {
   const auto& f = fixture();
   response::ModelOptions mo;
   mo.aero = response::AeroModel::unsteady;
   const auto mm = f.rotor.model(8 * kDeg, mo);
   const response::BladeModel& model = *mm.model;
   response::ResponseOptions ro;
-  ro.solver = state.range(0) != 0 ? response::PeriodicSolver::harmonic_balance : response::PeriodicSolver::quasilinearization;
+  ro.solver = solver;
   ro.floquet = false;  // the full-linearization analysis replaces the frozen-H one
+  ro.threads = threads;
   int iterations = 0, steps = 0;
   for (auto _ : state) {
     auto r = response::solve_periodic(model, f.ctl(), ro, mm.labels);
@@ -126,28 +127,17 @@ void BM_ResponseFloquet_Full_Solver(benchmark::State& state) {
   state.counters["iterations"] = iterations;
   state.counters["floquet_steps"] = steps;
 }
-// The same with harmonic balance and ResponseOptions::threads = range(0) (wall time: the threads
-// run the column blocks of the full-linearization Floquet analysis, docs/performance.md).
+// Arg 0: quasilinearization, the default; 1: harmonic balance; one thread.
+void BM_ResponseFloquet_Full_Solver(benchmark::State& state) {
+  full_floquet_point(state,
+                     state.range(0) != 0 ? response::PeriodicSolver::harmonic_balance
+                                         : response::PeriodicSolver::quasilinearization,
+                     1);
+}
+// Harmonic balance on range(0) threads (wall time: the threads run the column blocks of the
+// full-linearization Floquet analysis, docs/performance.md).
 void BM_ResponseFloquet_Full_Threads(benchmark::State& state) {
-  const auto& f = fixture();
-  response::ModelOptions mo;
-  mo.aero = response::AeroModel::unsteady;
-  const auto mm = f.rotor.model(8 * kDeg, mo);
-  const response::BladeModel& model = *mm.model;
-  response::ResponseOptions ro;
-  ro.solver = response::PeriodicSolver::harmonic_balance;
-  ro.floquet = false;
-  ro.threads = static_cast<int>(state.range(0));
-  int steps = 0;
-  for (auto _ : state) {
-    auto r = response::solve_periodic(model, f.ctl(), ro, mm.labels);
-    response::AugmentedFloquet af;
-    if (!response::full_floquet(model, f.ctl(), ro, mm.labels, r, af))
-      state.SkipWithError(("response or full Floquet failed: " + r.failure).c_str());
-    steps = af.steps;
-    benchmark::DoNotOptimize(r.floquet.data());
-  }
-  state.counters["floquet_steps"] = steps;
+  full_floquet_point(state, response::PeriodicSolver::harmonic_balance, static_cast<int>(state.range(0)));
 }
 void BM_ResponseFloquet_FD(benchmark::State& s) { response_floquet(s, response::JacobianMode::fd, 65); }
 void BM_ResponseFloquet_Analytic_NoTable(benchmark::State& s) { response_floquet(s, response::JacobianMode::analytic, 0); }
