@@ -291,14 +291,20 @@ TEST(Augmented, StructuredFloquetMatchesTightCvode) {
 // (unsteady, harmonic-balance response): both meet their bound, the structural exponents agree to
 // 1e-7 per rev; the step count follows the estimate (soft-in-plane at mu 0.3: a bound 100 times
 // tighter takes more steps and meets it). Prints steps, products N X and times (not asserted).
+// Given controls of the six-case comparisons: theta0 8 deg, lambda 0.02, the cyclic scaled with mu.
+static Controls given_controls(double mu) {
+  Controls c;
+  c.mu = mu, c.theta0 = 8 * kDeg, c.theta1s = -4 * kDeg * mu / 0.3, c.theta1c = 1 * kDeg * mu / 0.3, c.lambda = 0.02;
+  return c;
+}
+
 TEST(Augmented, Lawson8MatchesLawson4OnTheSixCases) {
   int compared = 0;
   for (const char* name : {"soft_inplane", "stiff_inplane", "hingeless_offset5", "articulated_offset5", "torsionally_stiff", "oh6a"}) {
     const test_util::Setup s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/" + name + ".toml", 8 * kDeg);
     for (double mu : {0.1, 0.2, 0.3, 0.4}) {
       SCOPED_TRACE(std::string(name) + " mu " + std::to_string(mu));
-      Controls c;
-      c.mu = mu, c.theta0 = 8 * kDeg, c.theta1s = -4 * kDeg * mu / 0.3, c.theta1c = 1 * kDeg * mu / 0.3, c.lambda = 0.02;
+      const Controls c = given_controls(mu);
       const auto mm = s.rotor->model(c.theta0, ModelOptions{});
       const BladeModel& model = *mm.model;
       ResponseOptions ro;
@@ -475,8 +481,7 @@ TEST(Augmented, ThreadedColumnBlocksAreBitwiseTheSerialAnalysis) {
   for (const Point pt : {Point{"soft_inplane", 0.3}, Point{"stiff_inplane", 0.4}, Point{"oh6a", 0.3}}) {
     SCOPED_TRACE(std::string(pt.name) + " mu " + std::to_string(pt.mu));
     const test_util::Setup s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/" + pt.name + ".toml", 8 * kDeg);
-    Controls c;
-    c.mu = pt.mu, c.theta0 = 8 * kDeg, c.theta1s = -4 * kDeg * pt.mu / 0.3, c.theta1c = 1 * kDeg * pt.mu / 0.3, c.lambda = 0.02;
+    const Controls c = given_controls(pt.mu);
     const auto mm = s.rotor->model(c.theta0, ModelOptions{});
     const BladeModel& model = *mm.model;
     ResponseOptions ro;
