@@ -298,51 +298,97 @@ static Controls given_controls(double mu) {
   return c;
 }
 
-TEST(Augmented, Lawson8MatchesLawson4OnTheSixCases) {
-  int compared = 0;
+// fn(name, mu, model, controls, harmonic-balance response without Floquet, its options, labels) on the
+// six cases at mu 0.1-0.4 (unsteady, the given controls above); a point without a periodic response
+// is reported and skipped.
+template <class Fn>
+void on_six_cases(Fn fn) {
   for (const char* name : {"soft_inplane", "stiff_inplane", "hingeless_offset5", "articulated_offset5", "torsionally_stiff", "oh6a"}) {
     const test_util::Setup s = test_util::setup_from_file(std::string(HHC_SOURCE_DIR) + "/cases/" + name + ".toml", 8 * kDeg);
     for (double mu : {0.1, 0.2, 0.3, 0.4}) {
       SCOPED_TRACE(std::string(name) + " mu " + std::to_string(mu));
       const Controls c = given_controls(mu);
       const auto mm = s.rotor->model(c.theta0, ModelOptions{});
-      const BladeModel& model = *mm.model;
       ResponseOptions ro;
       ro.floquet = false;
       ro.solver = PeriodicSolver::harmonic_balance;
-      const auto p = solve_periodic(model, c, ro, s.labels);
+      const auto p = solve_periodic(*mm.model, c, ro, s.labels);
       if (!p.converged) {
         std::cout << "  " << name << " mu " << mu << ": no periodic response (" << p.failure << "), skipped\n";
         continue;
       }
-      ResponseOptions r4 = ro, r8 = ro;
-      r4.augmented_integrator = ResponseOptions::AugmentedIntegrator::structured;
-      r8.augmented_integrator = ResponseOptions::AugmentedIntegrator::lawson8;
-      AugmentedFloquet f4, f8;
-      const bool ok4 = augmented_floquet(model, c, p.y, p.H, r4, next_rtol(p, r4), s.labels, f4);
-      const bool ok8 = augmented_floquet(model, c, p.y, p.H, r8, next_rtol(p, r8), s.labels, f8);
-      EXPECT_EQ(ok4, ok8) << f4.failure << " / " << f8.failure;
-      if (!ok4 || !ok8) continue;
-      ++compared;
-      EXPECT_LE(f8.error_estimate, r8.augmented_tolerance);
-      ASSERT_EQ(f4.structural.size(), f8.structural.size());
-      const double d = worst_nearest(f4.structural, f8.structural);
-      EXPECT_LT(d, 1e-7);
-      std::printf("  %-20s mu %.1f: RK4 %4d steps %5ld N X est %.1e %6.1f ms | DOP853 %3d steps %5ld N X est %.1e %6.1f ms | structural %.1e\n",
-                  name, mu, f4.steps, f4.rhs_evaluations, f4.error_estimate, 1e3 * f4.time_s, f8.steps, f8.rhs_evaluations,
-                  f8.error_estimate, 1e3 * f8.time_s, d);
-      if (std::string(name) == "soft_inplane" && mu == 0.3) {
-        ResponseOptions rt = r8;
-        rt.augmented_tolerance = 1e-9;
-        AugmentedFloquet ft;
-        ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rt, next_rtol(p, rt), s.labels, ft)) << ft.failure;
-        EXPECT_GT(ft.steps, f8.steps);
-        EXPECT_LE(ft.error_estimate, rt.augmented_tolerance);
-        EXPECT_LT(worst_nearest(ft.structural, f8.structural), 1e-7);
-        std::printf("  soft_inplane mu 0.3, bound 1e-9: DOP853 %d steps, estimate %.1e\n", ft.steps, ft.error_estimate);
-      }
+      fn(name, mu, *mm.model, c, p, ro, s.labels);
     }
   }
+}
+
+TEST(Augmented, Lawson8MatchesLawson4OnTheSixCases) {
+  int compared = 0;
+  on_six_cases([&](const char* name, double mu, const BladeModel& model, const Controls& c, const ResponseResult& p,
+                   const ResponseOptions& ro, const std::vector<std::string>& labels) {
+    ResponseOptions r4 = ro, r8 = ro;
+    r4.augmented_integrator = ResponseOptions::AugmentedIntegrator::structured;
+    r8.augmented_integrator = ResponseOptions::AugmentedIntegrator::lawson8;
+    AugmentedFloquet f4, f8;
+    const bool ok4 = augmented_floquet(model, c, p.y, p.H, r4, next_rtol(p, r4), labels, f4);
+    const bool ok8 = augmented_floquet(model, c, p.y, p.H, r8, next_rtol(p, r8), labels, f8);
+    EXPECT_EQ(ok4, ok8) << f4.failure << " / " << f8.failure;
+    if (!ok4 || !ok8) return;
+    ++compared;
+    EXPECT_LE(f8.error_estimate, r8.augmented_tolerance);
+    ASSERT_EQ(f4.structural.size(), f8.structural.size());
+    const double d = worst_nearest(f4.structural, f8.structural);
+    EXPECT_LT(d, 1e-7);
+    std::printf("  %-20s mu %.1f: RK4 %4d steps %5ld N X est %.1e %6.1f ms | DOP853 %3d steps %5ld N X est %.1e %6.1f ms | structural %.1e\n",
+                name, mu, f4.steps, f4.rhs_evaluations, f4.error_estimate, 1e3 * f4.time_s, f8.steps, f8.rhs_evaluations,
+                f8.error_estimate, 1e3 * f8.time_s, d);
+    if (std::string(name) == "soft_inplane" && mu == 0.3) {
+      ResponseOptions rt = r8;
+      rt.augmented_tolerance = 1e-9;
+      AugmentedFloquet ft;
+      ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rt, next_rtol(p, rt), labels, ft)) << ft.failure;
+      EXPECT_GT(ft.steps, f8.steps);
+      EXPECT_LE(ft.error_estimate, rt.augmented_tolerance);
+      EXPECT_LT(worst_nearest(ft.structural, f8.structural), 1e-7);
+      std::printf("  soft_inplane mu 0.3, bound 1e-9: DOP853 %d steps, estimate %.1e\n", ft.steps, ft.error_estimate);
+    }
+  });
+  EXPECT_GE(compared, 20);
+}
+
+// The sketched coarse pass of Lawson-DOP853 (ResponseOptions::augmented_sketch = 8, the default: the
+// coarse pass of each pair integrates 8 random-sign columns, and the fine pass is returned) against
+// the whole coarse pass (augmented_sketch = 0, the extrapolated pair) on the six cases at mu 0.1-0.4:
+// against a tight reference (the whole pair at a bound of 1e-11), the estimate bounds the actual error
+// of the matrix returned, and it meets the bound; the structural exponents of the two agree to
+// 1e-7 per rev. Prints both estimates, the step counts and the errors (docs/response.md section 5).
+TEST(Augmented, SketchedEstimateBoundsTheErrorOnTheSixCases) {
+  int compared = 0;
+  double lo = 1e300, hi = 0.0;
+  on_six_cases([&](const char* name, double mu, const BladeModel& model, const Controls& c, const ResponseResult& p,
+                   const ResponseOptions& ro, const std::vector<std::string>& labels) {
+    ResponseOptions rs = ro, rf = ro, rt = ro;
+    rs.augmented_sketch = 8;
+    rf.augmented_sketch = 0;
+    rt.augmented_sketch = 0, rt.augmented_tolerance = 1e-11;
+    AugmentedFloquet fs, ff, ft;
+    ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rs, next_rtol(p, rs), labels, fs)) << fs.failure;
+    ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rf, next_rtol(p, rf), labels, ff)) << ff.failure;
+    ASSERT_TRUE(augmented_floquet(model, c, p.y, p.H, rt, next_rtol(p, rt), labels, ft)) << ft.failure;
+    ++compared;
+    const double scale = ft.transition.cwiseAbs().maxCoeff();
+    const double err_s = (fs.transition - ft.transition).cwiseAbs().maxCoeff() / scale;
+    const double err_f = (ff.transition - ft.transition).cwiseAbs().maxCoeff() / scale;
+    EXPECT_LE(fs.error_estimate, rs.augmented_tolerance);
+    EXPECT_LE(err_s, fs.error_estimate);
+    EXPECT_LE(err_s, rs.augmented_tolerance);
+    const double d = worst_nearest(ff.structural, fs.structural);
+    EXPECT_LT(d, 1e-7);
+    lo = std::min(lo, fs.error_estimate / err_s), hi = std::max(hi, fs.error_estimate / err_s);
+    std::printf("  %-20s mu %.1f: sketch %3d steps est %.1e err %.1e | whole %3d steps est %.1e err %.1e | tight %3d | structural %.1e\n",
+                name, mu, fs.steps, fs.error_estimate, err_s, ff.steps, ff.error_estimate, err_f, ft.steps, d);
+  });
+  std::printf("  sketched estimate / actual error: %.1f to %.1f\n", lo, hi);
   EXPECT_GE(compared, 20);
 }
 

@@ -179,3 +179,41 @@ TEST(FloquetIntegrator, Lawson4AndLawson8AgreeOnAPeriodicSystem) {
   EXPECT_LE(e8, o.tolerance);
   EXPECT_LT(i8.total_steps, i4.steps);
 }
+
+// The local interpolation of a trigonometric series on a uniform grid (LocalTrigGrid, what the
+// structured integrators of the full linearization integrate): coefficients with the decay of the
+// full linearization's block tables (harmonic 1 about 0.2 of the mean, falling as k^-3 to a floor of
+// 2e-6 up to harmonic 32, measured on the soft-in-plane blade at mu 0.3), 50 entries, random signs.
+// At 3000 azimuths (some outside [0, 2 pi)) the 12-point rule on the grid of 4 x 65 points departs
+// from the series by less than 1e-10 of its largest value (3.1e-11 measured), and by over 1000 times
+// less than on a grid of 2 x 65 points (the rule's h^12 error: 2^12 asymptotically).
+TEST(FloquetIntegrator, LocalTrigGridMatchesTheSeries) {
+  const int rows = 50, nh = 32;
+  Eigen::MatrixXd C(rows, 2 * nh + 1);
+  unsigned s = 12345u;
+  auto uniform = [&s] { return (s = s * 1664525u + 1013904223u) / 4294967296.0 * 2.0 - 1.0; };
+  for (int r = 0; r < rows; ++r) {
+    C(r, 0) = uniform();
+    for (int k = 1; k <= nh; ++k) {
+      const double a = std::max(0.2 * std::pow(k, -3.0), 2e-6);
+      C(r, 2 * k - 1) = a * uniform(), C(r, 2 * k) = a * uniform();
+    }
+  }
+  LocalTrigGrid g4, g2;
+  g4.build(C, 4);
+  g2.build(C, 2);
+  Eigen::VectorXd ref(rows), v4(rows), v2(rows);
+  double e4 = 0.0, e2 = 0.0, big = 0.0;
+  for (int i = 0; i < 3000; ++i) {
+    const double psi = -1.0 + 9.0 * i / 3000.0;
+    LocalTrigGrid::eval_trig(C, psi, ref.data());
+    g4.eval(psi, v4.data());
+    g2.eval(psi, v2.data());
+    e4 = std::max(e4, (v4 - ref).cwiseAbs().maxCoeff());
+    e2 = std::max(e2, (v2 - ref).cwiseAbs().maxCoeff());
+    big = std::max(big, ref.cwiseAbs().maxCoeff());
+  }
+  std::printf("local interpolation, 12 points: grid 4 x 65 %.1e, grid 2 x 65 %.1e (relative to %.2f)\n", e4 / big, e2 / big, big);
+  EXPECT_LT(e4 / big, 1e-10);
+  EXPECT_GT(e2 / e4, 1000.0);
+}

@@ -170,7 +170,7 @@ void label_exponents(const Eigen::MatrixXcd& V, int m, int ns, const std::vector
     throw std::invalid_argument("label_exponents: eigenvector matrix of the wrong size");
   out.resize(static_cast<std::size_t>(n));
   // Participation factors p(state j, eigenvalue i) = |W_ij V_ji|, W = V^-1 (sum over j of W_ij V_ji = 1).
-  const Eigen::MatrixXcd W = V.fullPivLu().inverse();
+  const Eigen::MatrixXcd W = V.partialPivLu().inverse();
   Eigen::MatrixXd p(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) p(j, i) = std::abs(W(i, j) * V(j, i));
@@ -446,6 +446,16 @@ struct FloquetData {
       interpolate(psi, scratch.data());
       v = scratch.data();
     }
+    unpack(v, out);
+  }
+  // The tabulated blocks at psi, not cached (any thread).
+  void interpolated(double psi, AugmentedBlocks& out) const {
+    std::vector<double> v(static_cast<std::size_t>(packed.rows()));
+    interpolate(psi, v.data());
+    unpack(v.data(), out);
+  }
+  // The packed entries v (packed.rows() doubles) into the four blocks.
+  void unpack(const double* v, AugmentedBlocks& out) const {
     const AugmentedBlocks& t = table[0];
     out.Kq.resize(t.Kq.rows(), t.Kq.cols());
     out.P.resize(t.P.rows(), t.P.cols());
@@ -457,24 +467,24 @@ struct FloquetData {
       o += M->size();
     }
   }
-  // The cache filled for every azimuth of `psi` not in it yet, by one matrix product.
+  // The cache filled for every azimuth of `psi` not in it yet, by the local interpolation of the
+  // table's trigonometric interpolant on a uniform grid of 4 x table_n azimuths (LocalTrigGrid,
+  // floquet_integrator.hpp: 12 instead of table_n = 65 multiply-adds per entry and azimuth, within
+  // about 1e-11 of the trigonometric value); the passes of the structured integrators integrate this
+  // A(psi), CVODE the trigonometric one.
+  LocalTrigGrid grid;
   void prefetch(const std::vector<double>& psi) {
-    std::vector<double> miss;  // in the order of `psi` (a GEMM column's bits can depend on its position)
+    std::vector<double> miss;
     std::unordered_set<double> seen;
     for (double p : psi)
       if (cache.find(p) == cache.end() && seen.insert(p).second) miss.push_back(p);
     if (miss.empty()) return;
-    const int nh = (table_n - 1) / 2;
-    Eigen::MatrixXd T(2 * nh + 1, static_cast<Eigen::Index>(miss.size()));
-    for (std::size_t j = 0; j < miss.size(); ++j) {
-      const double p = miss[j];
-      const Eigen::Index c = static_cast<Eigen::Index>(j);
-      T(0, c) = 1.0;
-      for (int h = 1; h <= nh; ++h) T(2 * h - 1, c) = std::cos(h * p), T(2 * h, c) = std::sin(h * p);
-    }
+    if (grid.empty()) grid.build(packed);
     const Eigen::Index k0 = append(static_cast<Eigen::Index>(miss.size()));
-    Eigen::Map<Eigen::MatrixXd>(column(k0), packed.rows(), T.cols()).noalias() = packed * T;
-    for (std::size_t j = 0; j < miss.size(); ++j) cache.emplace(miss[j], k0 + static_cast<Eigen::Index>(j));
+    for (std::size_t j = 0; j < miss.size(); ++j) {
+      grid.eval(miss[j], column(k0 + static_cast<Eigen::Index>(j)));
+      cache.emplace(miss[j], k0 + static_cast<Eigen::Index>(j));
+    }
   }
   // The packed blocks at psi from the table, into out (packed.rows() entries).
   void interpolate(double psi, double* out) const {
@@ -584,6 +594,11 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
       double tau = 0.0;
       Eigen::MatrixXd Es;
       std::vector<double> p, q;
+      // The fused stage (apply_stage): dH of exp(A0 tau) x per station, g1 x_1 + g2 x_2 (the row
+      // (h1, h2) of 4.20 times the station block); and exp(A0 tau) applied to the station input (0, 1):
+      // its column (e01, e11), and to the structural input [0; I]: the right half of Es.
+      std::vector<double> g1, g2, o1, o2;
+      Eigen::MatrixXd Es_right;
     };
     std::vector<ExpA0> exps;
     auto exp_at = [&](double tau) -> const ExpA0* {
@@ -604,7 +619,12 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
         const Eigen::Matrix2d Et = (A0 * tau).exp();
         const auto k = static_cast<std::size_t>(2 * s);
         e.p[k] = Et(0, 0), e.p[k + 1] = Et(1, 1), e.q[k] = Et(0, 1), e.q[k + 1] = Et(1, 0);
+        e.g1.push_back(a.h1 * Et(0, 0) + a.h2 * Et(1, 0));
+        e.g2.push_back(a.h1 * Et(0, 1) + a.h2 * Et(1, 1));
+        e.o1.push_back(Et(0, 1));
+        e.o2.push_back(Et(1, 1));
       }
+      e.Es_right = e.Es.rightCols(m);
       exps.push_back(std::move(e));
       return &exps.back();
     };
@@ -632,9 +652,61 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
         }
       }
     };
+    // One Lawson-DOP853 stage in one call, K = exp(-A0 tau) N(psi) exp(A0 tau) W, with the exponentials
+    // folded into N's sparse input and output. N reads q = [y; y*] and dH (one number per station) and
+    // writes y** - Km q (its rows y are zero: A0 holds them) and dQ (into the second state of each
+    // station). So: q~ = Es(tau) W_q, dH~ = g1 W_1 + g2 W_2 per station, then N as in
+    // augmented_apply_coupling (y** = Kq q~ - P dH~, dQ = Gq q~ + Q_y** y**), and the output through
+    // exp(-A0 tau): Es(-tau)'s right half times y** - Km q~, (o1, o2) dQ per station. About 1480
+    // instead of 1950 multiply-adds per column and stage (6 modes, 40 stations).
+    S.apply_stage = [&](double psi, double tau, bool back, Eigen::MatrixXd& W, Eigen::MatrixXd& K) {
+      const ExpA0* ei = exp_at(tau);
+      const ExpA0* eo = back ? exp_at(-tau) : nullptr;
+      if (!ei || (back && !eo)) {
+        if (d.concurrent) throw std::logic_error("augmented Floquet: an exponential the pass did not prepare");
+        if (!ei) ei = add_exp(tau);
+        if (back && !(eo = exp_at(-tau))) eo = add_exp(-tau), ei = exp_at(tau);  // exps may have moved
+      }
+      const AugmentedBlocks* b = &d.cur;
+      if (d.concurrent) {
+        thread_local AugmentedBlocks tb;
+        d.blocks_into(psi, tb);
+        b = &tb;
+      } else {
+        d.at(psi);
+      }
+      const Eigen::Index nc = W.cols();
+      thread_local Eigen::MatrixXd q, dH, ydd, dQ;
+      q.noalias() = ei->Es * W.topRows(2 * m);
+      dH.resize(ns, nc);
+      for (Eigen::Index j = 0; j < nc; ++j) {
+        const double* x = W.col(j).data() + 2 * m;
+        double* h = dH.col(j).data();
+        for (int st = 0; st < ns; ++st) h[st] = ei->g1[static_cast<std::size_t>(st)] * x[2 * st] + ei->g2[static_cast<std::size_t>(st)] * x[2 * st + 1];
+      }
+      ydd.noalias() = b->Kq * q;
+      ydd.noalias() -= b->P * dH;
+      dQ.noalias() = b->Gq * q;
+      dQ.noalias() += b->Qydd * ydd;
+      ydd.noalias() -= As.bottomRows(m) * q;
+      K.resize(n, nc);
+      if (back) K.topRows(2 * m).noalias() = eo->Es_right * ydd;
+      else K.topRows(m).setZero(), K.middleRows(m, m) = ydd;
+      for (Eigen::Index j = 0; j < nc; ++j) {
+        double* out_j = K.col(j).data() + 2 * m;
+        const double* dq = dQ.col(j).data();
+        if (back) {
+          for (int st = 0; st < ns; ++st)
+            out_j[2 * st] = eo->o1[static_cast<std::size_t>(st)] * dq[st], out_j[2 * st + 1] = eo->o2[static_cast<std::size_t>(st)] * dq[st];
+        } else {
+          for (int st = 0; st < ns; ++st) out_j[2 * st] = 0.0, out_j[2 * st + 1] = dq[st];
+        }
+      }
+    };
+    if (!lawson8) S.apply_stage = nullptr;
     MonodromyOptions mo;
     mo.tolerance = tol;
-    if (lawson8) mo.initial_steps = 32;
+    if (lawson8) mo.initial_steps = 32, mo.sketch_columns = std::max(0, opt.augmented_sketch);
     MonodromyInfo info;
     out.transition = lawson8 ? monodromy_lawson8(S, mo, &info) : monodromy_lawson4(S, mo, &info);
     out.steps = info.steps;
@@ -683,7 +755,15 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   const int NB = 16;
   Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(n, n);
   {
-    const std::vector<AugmentedBlocks> bs = d.blocks_uniform(NB, threads);
+    // With the table: the tabulated (interpolated) blocks, i.e. the average of the A(psi) that was
+    // integrated, at no further model evaluation; else the model at the 16 azimuths.
+    std::vector<AugmentedBlocks> bs;
+    if (d.table_n > 0) {
+      bs.resize(static_cast<std::size_t>(NB));
+      parallel_for(threads, NB, [&](int j) { d.interpolated(2 * M_PI * j / NB, bs[static_cast<std::size_t>(j)]); });
+    } else {
+      bs = d.blocks_uniform(NB, threads);
+    }
     for (int j = 0; j < NB; ++j) Abar += augmented_matrix(bs[static_cast<std::size_t>(j)], d.aero) / NB;
   }
   Eigen::EigenSolver<Eigen::MatrixXd> es, eb;

@@ -5,6 +5,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace hhc::response {
@@ -40,6 +41,51 @@ void PeriodicMatrix::eval(double psi, Eigen::MatrixXd& A) const {
     A.noalias() += c_[static_cast<std::size_t>(2 * h - 1)] * ch;
     A.noalias() += c_[static_cast<std::size_t>(2 * h)] * sh;
   }
+}
+
+void LocalTrigGrid::build(const Eigen::MatrixXd& C, int factor) {
+  if (C.cols() < 1 || C.cols() % 2 == 0 || factor < 1)
+    throw std::invalid_argument("LocalTrigGrid: 2 nh + 1 coefficient columns and a positive factor are needed");
+  const int nh = static_cast<int>((C.cols() - 1) / 2), M = std::max(factor * static_cast<int>(C.cols()), points);
+  Eigen::MatrixXd T(C.cols(), M);
+  for (int j = 0; j < M; ++j) {
+    const double p = 2 * M_PI * j / M;
+    T(0, j) = 1.0;
+    for (int h = 1; h <= nh; ++h) T(2 * h - 1, j) = std::cos(h * p), T(2 * h, j) = std::sin(h * p);
+  }
+  grid_.noalias() = C * T;
+}
+
+void LocalTrigGrid::eval(double psi, double* out) const {
+  constexpr int L = points, half = L / 2 - 1;  // the nodes first .. first + L - 1, psi between the middle two
+  const int M = static_cast<int>(grid_.cols());
+  const double u = psi / (2 * M_PI) * M, fl = std::floor(u), t = u - fl + half;  // t in [half, half + 1)
+  const int first = static_cast<int>(fl) - half;
+  double w[L];
+  for (int a = 0; a < L; ++a) {
+    double num = 1.0, den = 1.0;
+    for (int k = 0; k < L; ++k)
+      if (k != a) num *= t - k, den *= a - k;
+    w[a] = num / den;
+  }
+  const double* g[L];
+  for (int a = 0; a < L; ++a) g[a] = grid_.col(((first + a) % M + M) % M).data();
+  const Eigen::Index rows = grid_.rows();
+  static_assert(L % 4 == 0, "LocalTrigGrid: points in fours");
+  for (Eigen::Index e = 0; e < rows; ++e) out[e] = w[0] * g[0][e] + w[1] * g[1][e] + w[2] * g[2][e] + w[3] * g[3][e];
+  for (int a = 4; a < L; a += 4) {
+    const double *g0 = g[a], *g1 = g[a + 1], *g2 = g[a + 2], *g3 = g[a + 3];
+    const double w0 = w[a], w1 = w[a + 1], w2 = w[a + 2], w3 = w[a + 3];
+    for (Eigen::Index e = 0; e < rows; ++e) out[e] += w0 * g0[e] + w1 * g1[e] + w2 * g2[e] + w3 * g3[e];
+  }
+}
+
+void LocalTrigGrid::eval_trig(const Eigen::MatrixXd& C, double psi, double* out) {
+  const int nh = static_cast<int>((C.cols() - 1) / 2);
+  Eigen::VectorXd trig(C.cols());
+  trig(0) = 1.0;
+  for (int h = 1; h <= nh; ++h) trig(2 * h - 1) = std::cos(h * psi), trig(2 * h) = std::sin(h * psi);
+  Eigen::Map<Eigen::VectorXd>(out, C.rows()).noalias() = C * trig;
 }
 
 namespace {
@@ -180,33 +226,66 @@ constexpr double b[stages] = {5.42937341165687622380535766363e-02,
                               4.47106157277725905176885569043e-02};
 }  // namespace dop853
 
-// W = X + sum_t f_t K_t over the whole matrices, in chunks that stay in the first-level cache (one
-// pass over memory instead of one per term).
+// W = X + sum_t f_t K_t over the whole matrices, in chunks that stay in the first-level cache, up to
+// four terms per sweep over a chunk (one load and store of W per four terms, not per term). Elementwise:
+// each entry's arithmetic is the same whatever the matrices' column count.
 void combine(Eigen::MatrixXd& W, const Eigen::MatrixXd& X, const double* f, const Eigen::MatrixXd* const* K, int terms) {
   const Eigen::Index size = X.size(), chunk = 512;
   double* w = W.data();
   const double* x = X.data();
   for (Eigen::Index o = 0; o < size; o += chunk) {
     const Eigen::Index len = std::min(chunk, size - o);
-    Eigen::Map<Eigen::ArrayXd> wc(w + o, len);
-    wc = Eigen::Map<const Eigen::ArrayXd>(x + o, len);
-    for (int t = 0; t < terms; ++t) wc += f[t] * Eigen::Map<const Eigen::ArrayXd>(K[t]->data() + o, len);
+    double* wc = w + o;
+    for (Eigen::Index e = 0; e < len; ++e) wc[e] = x[o + e];
+    int t = 0;
+    for (; t + 6 <= terms; t += 6) {
+      const double *k0 = K[t]->data() + o, *k1 = K[t + 1]->data() + o, *k2 = K[t + 2]->data() + o,
+                   *k3 = K[t + 3]->data() + o, *k4 = K[t + 4]->data() + o, *k5 = K[t + 5]->data() + o;
+      const double f0 = f[t], f1 = f[t + 1], f2 = f[t + 2], f3 = f[t + 3], f4 = f[t + 4], f5 = f[t + 5];
+      for (Eigen::Index e = 0; e < len; ++e)
+        wc[e] += f0 * k0[e] + f1 * k1[e] + f2 * k2[e] + f3 * k3[e] + f4 * k4[e] + f5 * k5[e];
+    }
+    for (; t + 4 <= terms; t += 4) {
+      const double *k0 = K[t]->data() + o, *k1 = K[t + 1]->data() + o, *k2 = K[t + 2]->data() + o,
+                   *k3 = K[t + 3]->data() + o;
+      const double f0 = f[t], f1 = f[t + 1], f2 = f[t + 2], f3 = f[t + 3];
+      for (Eigen::Index e = 0; e < len; ++e) wc[e] += f0 * k0[e] + f1 * k1[e] + f2 * k2[e] + f3 * k3[e];
+    }
+    for (; t + 2 <= terms; t += 2) {
+      const double *k0 = K[t]->data() + o, *k1 = K[t + 1]->data() + o;
+      const double f0 = f[t], f1 = f[t + 1];
+      for (Eigen::Index e = 0; e < len; ++e) wc[e] += f0 * k0[e] + f1 * k1[e];
+    }
+    for (; t < terms; ++t) {
+      const double* k0 = K[t]->data() + o;
+      const double f0 = f[t];
+      for (Eigen::Index e = 0; e < len; ++e) wc[e] += f0 * k0[e];
+    }
   }
+}
+
+// K = exp(-A0 tau) N(psi) exp(A0 tau) W (without the left factor when !back); W is scratch. The
+// system's fused stage when it has one, else the three calls.
+void lawson_stage(const SplitPeriodicSystem& S, double psi, double tau, bool back, Eigen::MatrixXd& W, Eigen::MatrixXd& K) {
+  if (S.apply_stage) return S.apply_stage(psi, tau, back, W, K);
+  S.apply_exp_A0(tau, W);
+  S.apply_N(psi, W, K);
+  if (back) S.apply_exp_A0(-tau, K);
 }
 
 // N uniform Lawson-DOP853 steps over the period, in the frame of the step start (E(tau) = exp(A0 tau)):
 //   Z_i = X_n + h sum_{j<i} a_ij K_j,   K_i = E(-c_i h) N(t_n + c_i h) E(c_i h) Z_i,
 //   X_{n+1} = E(h) (X_n + h sum_i b_i K_i).
 // The last stage has c = 1: its term is added after the exponential (E(h) E(-h) = I), so a step
-// costs 12 products N X and 22 exponential applications.
-// The pass on columns [c0, c1) of the transition matrix (X(0) = those columns of I); psi[12 step + i]
+// costs 12 stages (products N X with 22 exponential applications, or the system's fused stages).
+// The pass from the initial block X (n x c: columns of the identity, or the sketch); psi[12 step + i]
 // is the azimuth of stage i of the step (computed once for the pass: the prefetched doubles).
 Eigen::MatrixXd lawson8_block(const SplitPeriodicSystem& S, double h, int N, const std::vector<double>& psi,
-                              Eigen::Index c0, Eigen::Index c1) {
+                              Eigen::MatrixXd X) {
   using namespace dop853;
   const int n = S.n, last = stages - 1;
-  const Eigen::Index nc = c1 - c0;
-  Eigen::MatrixXd X = Eigen::MatrixXd::Identity(n, n).middleCols(c0, nc), W(n, nc), Y(n, nc);
+  const Eigen::Index nc = X.cols();
+  Eigen::MatrixXd W(n, nc), Y(n, nc);
   std::vector<Eigen::MatrixXd> K(static_cast<std::size_t>(stages), Eigen::MatrixXd(n, nc));
   constexpr int na = static_cast<int>(sizeof a / sizeof a[0]);
   double f[stages];
@@ -219,10 +298,7 @@ Eigen::MatrixXd lawson8_block(const SplitPeriodicSystem& S, double h, int N, con
       int nt = 0;
       for (; e < na && a[e].i == i; ++e, ++nt) f[nt] = h * a[e].a, terms[nt] = &K[static_cast<std::size_t>(a[e].j)];
       combine(W, X, f, terms, nt);
-      S.apply_exp_A0(c[i] * h, W);
-      Eigen::MatrixXd& Ki = i == last ? Y : K[static_cast<std::size_t>(i)];
-      S.apply_N(at[i], W, Ki);
-      if (i != last) S.apply_exp_A0(-c[i] * h, Ki);
+      lawson_stage(S, at[i], c[i] * h, i != last, W, i == last ? Y : K[static_cast<std::size_t>(i)]);
     }
     int nt = 0;
     for (int i = 0; i < last; ++i)
@@ -240,7 +316,9 @@ Eigen::MatrixXd lawson8_block(const SplitPeriodicSystem& S, double h, int N, con
 // The last stage has c = 1: its term is added after the exponential (E(h) E(-h) = I), so a step
 // costs 12 products N X and 22 exponential applications. With S.threads > 1 the columns are
 // integrated in blocks, one per thread (each column's arithmetic is the same in any block).
-Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long& evals) {
+// With X0 (a sketch, n x k) the pass integrates X0 instead of the identity, as one block.
+Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long& evals,
+                             const Eigen::MatrixXd* X0 = nullptr) {
   using namespace dop853;
   const int n = S.n;
   const double h = T / N;
@@ -249,7 +327,8 @@ Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long
   for (int step = 0; step < N; ++step) {
     const double t = step * h;
     psi.push_back(t);
-    for (int i = 1; i < stages; ++i) psi.push_back(t + c[i] * h);
+    // The last stage (c = 1) at the next step's start, the same double: one interpolation, not two.
+    for (int i = 1; i < stages; ++i) psi.push_back(c[i] == 1.0 ? (step + 1) * h : t + c[i] * h);
   }
   if (S.prepare) S.prepare(psi);
   if (S.prepare_exp) {  // the taus of the loop, in the order it first uses them
@@ -262,13 +341,16 @@ Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long
     S.prepare_exp(tau);
   }
   evals += static_cast<long>(stages) * N;
+  auto block = [&](const Eigen::MatrixXd& X) { return lawson8_block(S, h, N, psi, X); };
+  if (X0) return block(*X0);
   const std::vector<int> cut = lawson8_column_blocks(n, S.threads);
-  if (cut.size() <= 2) return lawson8_block(S, h, N, psi, 0, n);
+  auto identity_block = [n](int c0, int c1) -> Eigen::MatrixXd { return Eigen::MatrixXd::Identity(n, n).middleCols(c0, c1 - c0); };
+  if (cut.size() <= 2) return block(identity_block(0, n));
   std::vector<Eigen::MatrixXd> part(cut.size() - 1);
   parallel_ranges(static_cast<int>(part.size()), static_cast<int>(part.size()), [&](int p0, int p1) {
     for (int p = p0; p < p1; ++p)
       part[static_cast<std::size_t>(p)] =
-          lawson8_block(S, h, N, psi, cut[static_cast<std::size_t>(p)], cut[static_cast<std::size_t>(p) + 1]);
+          block(identity_block(cut[static_cast<std::size_t>(p)], cut[static_cast<std::size_t>(p) + 1]));
   });
   Eigen::MatrixXd X(n, n);
   for (std::size_t p = 0; p < part.size(); ++p) X.middleCols(cut[p], part[p].cols()) = part[p];
@@ -352,6 +434,21 @@ Eigen::MatrixXd lawson8_steps(const SplitPeriodicSystem& S, int steps, double pe
   return P;
 }
 
+Eigen::MatrixXd lawson8_sketch(int n, int k) {
+  // splitmix64 from a fixed seed (the same bits on every platform, unlike <random>'s distributions).
+  std::uint64_t z = 0x9E3779B97F4A7C15ULL;
+  Eigen::MatrixXd R(n, k);
+  for (Eigen::Index j = 0; j < R.cols(); ++j)
+    for (Eigen::Index i = 0; i < R.rows(); ++i) {
+      std::uint64_t x = (z += 0x9E3779B97F4A7C15ULL);
+      x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+      x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+      x ^= x >> 31;
+      R(i, j) = (x >> 63) != 0 ? 1.0 : -1.0;
+    }
+  return R;
+}
+
 Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& S, const MonodromyOptions& o, MonodromyInfo* info) {
   if (S.n < 1 || !S.apply_N || !S.apply_exp_A0) throw std::invalid_argument("monodromy_lawson8: incomplete system");
   MonodromyInfo inf;
@@ -360,36 +457,60 @@ Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& S, const MonodromyO
   // linearization (soft-in-plane, mu 0.3) the ratio of the errors of P(N) and P(2N) is 118-224 at
   // N = 24-96 (observed order 6.9-7.8), so |P(2N) - P(N)| / 255 would underestimate P(2N)'s error
   // by up to 2x. The estimate is |P(2N) - P(N)| / 63 (relative to the largest entry of P(2N)), an
-  // upper estimate of P(2N)'s error for any observed order >= 6. The returned
+  // upper estimate of P(2N)'s error for any observed order >= 6.
+  //
+  // Sketched (o.sketch_columns = k, 0 < k < n): the coarse pass integrates only X(0) = R, k fixed
+  // random-sign columns, and the estimate is |P(2N) R - P_N(R)| / 63 relative to the largest entry of
+  // P(2N): the coarse pass costs k / n of a full one, and P(2N) is returned (no extrapolation without
+  // the whole P(N)). (P(2N) - P(N)) R sums each row's errors with random signs, so its largest entry
+  // is about the largest row norm of P(2N) - P(N), not below its largest entry except by chance
+  // cancellation of all k sums.
+  //
+  // Full (k = 0 or k >= n): the coarse pass is the whole P(N), and the returned
   // P(2N) + (P(2N) - P(N)) / 255 removes the h^8 term (there: 1.9-8x smaller error than P(2N) at
   // 48-192 steps), so the estimate bounds its error too.
+  const bool sketched = o.sketch_columns > 0 && o.sketch_columns < S.n;
+  const Eigen::MatrixXd R = sketched ? lawson8_sketch(S.n, o.sketch_columns) : Eigen::MatrixXd();
+  auto coarse_pass = [&](int steps) {
+    return lawson8_pass(S, o.period, steps, inf.evaluations, sketched ? &R : nullptr);
+  };
   int N = std::max(1, o.initial_steps);
-  Eigen::MatrixXd coarse = lawson8_pass(S, o.period, N, inf.evaluations), fine, result;
+  Eigen::MatrixXd coarse = coarse_pass(N), fine, fine_r, result;
   inf.total_steps = N;
   for (;;) {
     if (2 * N > o.max_steps) break;
     fine = lawson8_pass(S, o.period, 2 * N, inf.evaluations);
     inf.total_steps += 2 * N;
     inf.steps = 2 * N;
-    inf.error_estimate = max_abs(fine - coarse) / 63.0 / std::max(max_abs(fine), 1e-300);
-    result = fine + (fine - coarse) / 255.0;
+    if (sketched) {
+      fine_r.noalias() = fine * R;
+      inf.error_estimate = max_abs(fine_r - coarse) / 63.0 / std::max(max_abs(fine), 1e-300);
+      result = fine;
+    } else {
+      inf.error_estimate = max_abs(fine - coarse) / 63.0 / std::max(max_abs(fine), 1e-300);
+      result = fine + (fine - coarse) / 255.0;
+    }
     if (!std::isfinite(inf.error_estimate)) break;
     if (inf.error_estimate <= o.tolerance) {
       inf.converged = true;
       break;
     }
     // The fine-pass step count that brings the estimate to half the tolerance by the h^8 law; the
-    // cheaper of a doubling (the fine pass reused as the next coarse one) and a new pair reaching it
-    // (at most 4 times the steps per retry: an estimate far above the tolerance is not in the h^8 range).
+    // cheaper of a doubling (the fine pass reused as the next coarse one: 4N steps) and a new pair
+    // reaching it (want fine steps and want / 2 coarse ones, a sketched coarse step costing k / n of a
+    // whole one), at most 4 times the steps per retry (an estimate far above the tolerance is not in
+    // the h^8 range).
     const double grow = std::pow(2.0 * inf.error_estimate / o.tolerance, 0.125);
     const double want = std::ceil(2 * N * std::min(grow, 4.0));
-    if (want <= 4 * N && 4 * N <= 1.5 * want) {
-      coarse.swap(fine);
+    const double coarse_share = sketched ? static_cast<double>(o.sketch_columns) / S.n : 1.0;
+    if (want <= 4 * N && 4 * N <= (1.0 + 0.5 * coarse_share) * want) {
+      if (sketched) coarse.swap(fine_r);
+      else coarse.swap(fine);
       N *= 2;
     } else {
       N = static_cast<int>(std::ceil(want / 2));
       if (2 * N > o.max_steps) break;
-      coarse = lawson8_pass(S, o.period, N, inf.evaluations);
+      coarse = coarse_pass(N);
       inf.total_steps += N;
     }
   }

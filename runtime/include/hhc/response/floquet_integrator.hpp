@@ -36,12 +36,37 @@ class PeriodicMatrix {
   std::vector<Eigen::MatrixXd> c_;  // a0, a1, b1, a2, b2, ...
 };
 
+// A periodic vector function given by its trigonometric coefficients (C: rows x (2 nh + 1), columns
+// a0, a1, b1, ..., a_nh, b_nh; f(psi) = C [1, cos psi, sin psi, ..., cos nh psi, sin nh psi]),
+// evaluated at many azimuths cheaply: f on a uniform grid of M = factor (2 nh + 1) azimuths (one
+// product, at build), then at psi by Lagrange interpolation through the 12 grid values around it
+// (12 instead of 2 nh + 1 multiply-adds per entry). The departure from the trigonometric value is
+// the 12-point rule's, about (2 pi k / M)^12 times the size of harmonic k: 3e-11 of the largest value
+// on a table whose harmonics fall to 2e-6 up to harmonic 32 (the full linearization's tables fall
+// to 1e-7 to 1e-6), tests/test_floquet_integrator.cpp.
+class LocalTrigGrid {
+ public:
+  static constexpr int points = 12;
+  void build(const Eigen::MatrixXd& C, int factor = 4);
+  bool empty() const { return grid_.cols() == 0; }
+  // out[0 .. rows) = the interpolated f(psi), any psi (periodic).
+  void eval(double psi, double* out) const;
+  // The trigonometric value itself, for comparison.
+  static void eval_trig(const Eigen::MatrixXd& C, double psi, double* out);
+
+ private:
+  Eigen::MatrixXd grid_;  // rows x M: f(2 pi j / M)
+};
+
 struct MonodromyOptions {
   double period = 2.0 * M_PI;
   // Relative error bound on the monodromy (max-abs entry norm): the Richardson estimate must be below it.
   double tolerance = 1e-8;
   int initial_steps = 16;     // first N
   int max_steps = 1 << 15;    // refuse to go further (the result is then flagged not converged)
+  // monodromy_lawson8 only: the coarse pass of each pair on this many random-sign columns instead of
+  // the whole identity (0, or >= n: the whole coarse pass and the extrapolated result).
+  int sketch_columns = 0;
 };
 
 struct MonodromyInfo {
@@ -71,6 +96,12 @@ struct SplitPeriodicSystem {
   // X <- exp(A0 tau) X, for the step fractions tau the method uses (Lawson RK4: tau = h/2; Lawson-DOP853:
   // tau = +-c_i h and h, negative too).
   std::function<void(double tau, Eigen::MatrixXd& X)> apply_exp_A0;
+  // Optional (Lawson-DOP853): one stage in one call, K = exp(-A0 tau) N(psi) exp(A0 tau) W, or
+  // K = N(psi) exp(A0 tau) W when !back (W may be overwritten). Without it the stage is
+  // apply_exp_A0(tau, W), apply_N(psi, W, K), apply_exp_A0(-tau, K); with it the system can fold the
+  // exponentials into the sparse input and output of N (the same operator, fewer operations; the
+  // result differs by rounding only).
+  std::function<void(double psi, double tau, bool back, Eigen::MatrixXd& W, Eigen::MatrixXd& K)> apply_stage;
   // Optional: told before a pass every azimuth at which that pass will call apply_N (the same
   // doubles, in any order, repeats allowed), so that N(psi) can be prepared for all of them at once.
   std::function<void(const std::vector<double>& psi)> prepare;
@@ -104,11 +135,15 @@ Eigen::MatrixXd monodromy_lawson4(const SplitPeriodicSystem& system, const Monod
 // is not small at the step counts used, see the .cpp); when it is above the tolerance the fine count is
 // predicted from the h^8 law for half the tolerance and the pair recomputed (the fine pass reused as
 // the next coarse one when a doubling is the cheaper way there). Returns the extrapolation
-// P(2N) + (P(2N) - P(N)) / 255, whose error the estimate bounds. A step costs 12 products N X and 22
+// P(2N) + (P(2N) - P(N)) / 255, whose error the estimate bounds; with options.sketch_columns = k
+// (0 < k < n) the coarse pass integrates only k random-sign columns R (lawson8_sketch), the estimate
+// is |P(2N) R - P_N(R)| / 63 relative to the largest entry of P(2N), and P(2N) is returned. A step costs 12 products N X and 22
 // exponential applications (apply_exp_A0 is called with the taus +-c_i h and h: cache them);
 // MonodromyInfo::steps is the fine pass, total_steps all passes.
 Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& system, const MonodromyOptions& options = {},
                                   MonodromyInfo* info = nullptr);
+// The n x k random-sign matrix (entries +-1, a fixed splitmix64 sequence) of the sketched coarse pass.
+Eigen::MatrixXd lawson8_sketch(int n, int k);
 // The column blocks of a Lawson-DOP853 pass of an n-state system on `threads` threads: the
 // boundaries b (block p = columns [b[p], b[p + 1])); a single block when threads <= 1 or n < 48.
 std::vector<int> lawson8_column_blocks(int n, int threads);

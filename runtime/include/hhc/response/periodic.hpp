@@ -56,9 +56,14 @@ struct ResponseOptions {
   // CVODE Adams on the same right-hand side at the quasilinearization's last tolerance, kept as the
   // reference (docs/response.md); lawson8 (the default) = Lawson-DOP853 (order 8) on the same split,
   // accepted when the step-doubling estimate of its monodromy's error is below augmented_tolerance
-  // (floquet_integrator.hpp): fewer products N X than Lawson RK4 on the six cases at mu 0.1-0.4.
+  // (floquet_integrator.hpp): fewer products N X than Lawson RK4 on the six cases at mu 0.1-0.4. The
+  // structured integrators integrate the tabulated blocks locally interpolated (LocalTrigGrid).
   enum class AugmentedIntegrator { structured, cvode, lawson8 } augmented_integrator = AugmentedIntegrator::lawson8;
   double augmented_tolerance = 1e-7;
+  // lawson8: the coarse pass of each step-doubling pair on this many random-sign columns
+  // (MonodromyOptions::sketch_columns; the fine pass is returned), or 0: the whole coarse pass and the
+  // extrapolated pair (the integrator of sessions 9-10).
+  int augmented_sketch = 8;
   // Threads inside one analysis (hhc/parallel.hpp): the independent model evaluations and column
   // blocks of the solvers, the Floquet analyses and the hub loads. The results are bitwise those of
   // one thread for every count (tests/test_parallel.cpp); 1 = serial (the library's default, and the
