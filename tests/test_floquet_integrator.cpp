@@ -217,3 +217,60 @@ TEST(FloquetIntegrator, LocalTrigGridMatchesTheSeries) {
   EXPECT_LT(e4 / big, 1e-10);
   EXPECT_GT(e2 / e4, 1000.0);
 }
+
+// The sketched coarse pass (MonodromyOptions::sketch_columns = 8) on a 24-state periodic system of
+// known monodromy (four copies of the system above with different couplings and changes of
+// variables, block diagonal): the estimate bounds the actual error of the returned fine pass at
+// 32-128 steps; and the retry by doubling (the fine pass times R reused as the next coarse sketch),
+// forced by a tolerance 100 times below the first estimate: 16 + 32 + 64 steps, converged, the error
+// below the estimate.
+TEST(FloquetIntegrator, SketchedLawson8EstimateAndDoubling) {
+  struct Copy {
+    Eigen::MatrixXd S, B;
+  };
+  const Periodic p;
+  std::vector<Copy> copies;
+  for (int i = 0; i < 4; ++i) copies.push_back({p.S * (1.0 + 0.2 * i), p.sp.A0 + (1.0 + 0.3 * i) * coupling()});
+  const int n = 24;
+  Eigen::MatrixXd A0 = Eigen::MatrixXd::Zero(n, n), ref = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < 4; ++i) {
+    A0.block(6 * i, 6 * i, 6, 6) = p.sp.A0;
+    ref.block(6 * i, 6 * i, 6, 6) = (copies[static_cast<std::size_t>(i)].B * (2 * M_PI)).exp();
+  }
+  SplitPeriodicSystem s;
+  s.n = n;
+  s.apply_N = [&](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) {
+    Y.resize(n, X.cols());
+    for (int i = 0; i < 4; ++i) {
+      const Copy& c = copies[static_cast<std::size_t>(i)];
+      const Eigen::MatrixXd P = (c.S * std::sin(psi)).exp(), Pi = (-c.S * std::sin(psi)).exp();
+      const Eigen::MatrixXd Ai = c.S * std::cos(psi) + P * c.B * Pi - p.sp.A0;
+      Y.middleRows(6 * i, 6) = Ai * X.middleRows(6 * i, 6);
+    }
+  };
+  s.apply_exp_A0 = [&](double tau, Eigen::MatrixXd& X) { X = (A0 * tau).exp() * X; };
+  for (int N : {16, 32, 64}) {
+    MonodromyOptions o = fixed_pair(N);
+    o.sketch_columns = 8;
+    MonodromyInfo info;
+    const double e = rel_err(monodromy_lawson8(s, o, &info), ref);
+    std::printf("sketched pair (%d, %d): estimate %.2e, error of the fine pass %.2e\n", N, 2 * N, info.error_estimate, e);
+    EXPECT_LE(e, info.error_estimate) << N;
+    EXPECT_EQ(info.total_steps, 3 * N);
+    EXPECT_EQ(info.evaluations, 12L * 3 * N);
+  }
+  MonodromyOptions o = fixed_pair(16);
+  o.sketch_columns = 8;
+  MonodromyInfo first;
+  monodromy_lawson8(s, o, &first);
+  o.tolerance = first.error_estimate / 100.0;
+  MonodromyInfo info;
+  const double e = rel_err(monodromy_lawson8(s, o, &info), ref);
+  std::printf("doubling: %d steps (%ld in all), estimate %.2e (tolerance %.2e), error %.2e\n", info.steps, info.total_steps,
+              info.error_estimate, o.tolerance, e);
+  EXPECT_TRUE(info.converged);
+  EXPECT_EQ(info.steps, 64);
+  EXPECT_EQ(info.total_steps, 16 + 32 + 64);
+  EXPECT_LE(info.error_estimate, o.tolerance);
+  EXPECT_LE(e, info.error_estimate);
+}

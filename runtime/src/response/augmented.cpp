@@ -470,7 +470,7 @@ struct FloquetData {
   // The cache filled for every azimuth of `psi` not in it yet, by the local interpolation of the
   // table's trigonometric interpolant on a uniform grid of 4 x table_n azimuths (LocalTrigGrid,
   // floquet_integrator.hpp: 12 instead of table_n = 65 multiply-adds per entry and azimuth, within
-  // about 1e-11 of the trigonometric value); the passes of the structured integrators integrate this
+  // about 3e-11 of the trigonometric value); the passes of the structured integrators integrate this
   // A(psi), CVODE the trigonometric one.
   LocalTrigGrid grid;
   void prefetch(const std::vector<double>& psi) {
@@ -658,7 +658,8 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
     // station). So: q~ = Es(tau) W_q, dH~ = g1 W_1 + g2 W_2 per station, then N as in
     // augmented_apply_coupling (y** = Kq q~ - P dH~, dQ = Gq q~ + Q_y** y**), and the output through
     // exp(-A0 tau): Es(-tau)'s right half times y** - Km q~, (o1, o2) dQ per station. About 1480
-    // instead of 1950 multiply-adds per column and stage (6 modes, 40 stations).
+    // instead of 1860 multiply-adds per column and stage (6 modes, 40 stations; the three calls 304 +
+    // 1256 + 304).
     S.apply_stage = [&](double psi, double tau, bool back, Eigen::MatrixXd& W, Eigen::MatrixXd& K) {
       const ExpA0* ei = exp_at(tau);
       const ExpA0* eo = back ? exp_at(-tau) : nullptr;
@@ -755,8 +756,8 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
   const int NB = 16;
   Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(n, n);
   {
-    // With the table: the tabulated (interpolated) blocks, i.e. the average of the A(psi) that was
-    // integrated, at no further model evaluation; else the model at the 16 azimuths.
+    // With the table: the blocks of the table's series at the 16 azimuths (what the integrated local
+    // interpolation follows to 3e-11), at no further model evaluation; else the model there.
     std::vector<AugmentedBlocks> bs;
     if (d.table_n > 0) {
       bs.resize(static_cast<std::size_t>(NB));

@@ -226,8 +226,8 @@ constexpr double b[stages] = {5.42937341165687622380535766363e-02,
                               4.47106157277725905176885569043e-02};
 }  // namespace dop853
 
-// W = X + sum_t f_t K_t over the whole matrices, in chunks that stay in the first-level cache, up to
-// four terms per sweep over a chunk (one load and store of W per four terms, not per term). Elementwise:
+// W = X + sum_t f_t K_t over the whole matrices, in chunks that stay in the first-level cache, six, four,
+// two or one terms per sweep over a chunk (one load and store of W per sweep, not per term). Elementwise:
 // each entry's arithmetic is the same whatever the matrices' column count.
 void combine(Eigen::MatrixXd& W, const Eigen::MatrixXd& X, const double* f, const Eigen::MatrixXd* const* K, int terms) {
   const Eigen::Index size = X.size(), chunk = 512;
@@ -462,9 +462,10 @@ Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& S, const MonodromyO
   // Sketched (o.sketch_columns = k, 0 < k < n): the coarse pass integrates only X(0) = R, k fixed
   // random-sign columns, and the estimate is |P(2N) R - P_N(R)| / 63 relative to the largest entry of
   // P(2N): the coarse pass costs k / n of a full one, and P(2N) is returned (no extrapolation without
-  // the whole P(N)). (P(2N) - P(N)) R sums each row's errors with random signs, so its largest entry
-  // is about the largest row norm of P(2N) - P(N), not below its largest entry except by chance
-  // cancellation of all k sums.
+  // the whole P(N)). (P(2N) - P(N)) R sums each row's errors with random signs, so its largest entry is
+  // typically the size of the largest row norm of P(2N) - P(N) while the denominator is an entry: usually
+  // above the whole pair's estimate (1.0-1.9x on the six cases), but a statistical estimate, not a bound
+  // (a row whose errors cancelled in all k sums would be underestimated).
   //
   // Full (k = 0 or k >= n): the coarse pass is the whole P(N), and the returned
   // P(2N) + (P(2N) - P(N)) / 255 removes the h^8 term (there: 1.9-8x smaller error than P(2N) at

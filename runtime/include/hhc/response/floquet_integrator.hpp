@@ -41,9 +41,10 @@ class PeriodicMatrix {
 // evaluated at many azimuths cheaply: f on a uniform grid of M = factor (2 nh + 1) azimuths (one
 // product, at build), then at psi by Lagrange interpolation through the 12 grid values around it
 // (12 instead of 2 nh + 1 multiply-adds per entry). The departure from the trigonometric value is
-// the 12-point rule's, about (2 pi k / M)^12 times the size of harmonic k: 3e-11 of the largest value
-// on a table whose harmonics fall to 2e-6 up to harmonic 32 (the full linearization's tables fall
-// to 1e-7 to 1e-6), tests/test_floquet_integrator.cpp.
+// the 12-point rule's, at most max|prod_j (t - j)| / 12! (about 5.5e-5) times (2 pi k / M)^12 times
+// the size of harmonic k, summed over k: measured 3.1e-11 of the largest value on a table whose
+// harmonics fall to 2e-6 up to harmonic 32 with M = 4 x 65 (the full linearization's tables fall to
+// 1e-7 to 1e-6), tests/test_floquet_integrator.cpp.
 class LocalTrigGrid {
  public:
   static constexpr int points = 12;
@@ -137,8 +138,9 @@ Eigen::MatrixXd monodromy_lawson4(const SplitPeriodicSystem& system, const Monod
 // the next coarse one when a doubling is the cheaper way there). Returns the extrapolation
 // P(2N) + (P(2N) - P(N)) / 255, whose error the estimate bounds; with options.sketch_columns = k
 // (0 < k < n) the coarse pass integrates only k random-sign columns R (lawson8_sketch), the estimate
-// is |P(2N) R - P_N(R)| / 63 relative to the largest entry of P(2N), and P(2N) is returned. A step costs 12 products N X and 22
-// exponential applications (apply_exp_A0 is called with the taus +-c_i h and h: cache them);
+// is |P(2N) R - P_N(R)| / 63 relative to the largest entry of P(2N), and P(2N) is returned. A step
+// costs 12 stages: 12 products N X and 22 exponential applications (apply_exp_A0 is called with the
+// taus +-c_i h and h: cache them), or 12 calls of apply_stage;
 // MonodromyInfo::steps is the fine pass, total_steps all passes.
 Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& system, const MonodromyOptions& options = {},
                                   MonodromyInfo* info = nullptr);
