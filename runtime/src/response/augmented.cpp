@@ -487,14 +487,7 @@ struct FloquetData {
     }
   }
   // The packed blocks at psi from the table, into out (packed.rows() entries).
-  void interpolate(double psi, double* out) const {
-    const int nh = (table_n - 1) / 2;
-    thread_local Eigen::VectorXd trig;
-    trig.resize(2 * nh + 1);
-    trig(0) = 1.0;
-    for (int h = 1; h <= nh; ++h) trig(2 * h - 1) = std::cos(h * psi), trig(2 * h) = std::sin(h * psi);
-    Eigen::Map<Eigen::VectorXd>(out, packed.rows()).noalias() = packed * trig;
-  }
+  void interpolate(double psi, double* out) const { LocalTrigGrid::eval_trig(packed, psi, out); }
   // The interpolated blocks are columns of one contiguous store (packed.rows() doubles each), kept per
   // thread across analyses: no allocation per azimuth and no fresh pages per analysis.
   static std::vector<double>& store() {
@@ -661,13 +654,10 @@ bool augmented_floquet_once(const BladeModel& model, const Controls& c, const Fo
     // instead of 1860 multiply-adds per column and stage (6 modes, 40 stations; the three calls 304 +
     // 1256 + 304).
     S.apply_stage = [&](double psi, double tau, bool back, Eigen::MatrixXd& W, Eigen::MatrixXd& K) {
+      // Lawson-DOP853 prepares every tau of a pass before it (prepare_exp): found, never added here.
       const ExpA0* ei = exp_at(tau);
       const ExpA0* eo = back ? exp_at(-tau) : nullptr;
-      if (!ei || (back && !eo)) {
-        if (d.concurrent) throw std::logic_error("augmented Floquet: an exponential the pass did not prepare");
-        if (!ei) ei = add_exp(tau);
-        if (back && !(eo = exp_at(-tau))) eo = add_exp(-tau), ei = exp_at(tau);  // exps may have moved
-      }
+      if (!ei || (back && !eo)) throw std::logic_error("augmented Floquet: an exponential the pass did not prepare");
       const AugmentedBlocks* b = &d.cur;
       if (d.concurrent) {
         thread_local AugmentedBlocks tb;

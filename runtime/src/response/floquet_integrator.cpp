@@ -82,7 +82,8 @@ void LocalTrigGrid::eval(double psi, double* out) const {
 
 void LocalTrigGrid::eval_trig(const Eigen::MatrixXd& C, double psi, double* out) {
   const int nh = static_cast<int>((C.cols() - 1) / 2);
-  Eigen::VectorXd trig(C.cols());
+  thread_local Eigen::VectorXd trig;  // no allocation per call (the CVODE path calls it per right-hand side)
+  trig.resize(C.cols());
   trig(0) = 1.0;
   for (int h = 1; h <= nh; ++h) trig(2 * h - 1) = std::cos(h * psi), trig(2 * h) = std::sin(h * psi);
   Eigen::Map<Eigen::VectorXd>(out, C.rows()).noalias() = C * trig;
