@@ -274,3 +274,92 @@ TEST(FloquetIntegrator, SketchedLawson8EstimateAndDoubling) {
   EXPECT_LE(info.error_estimate, o.tolerance);
   EXPECT_LE(e, info.error_estimate);
 }
+
+// The affine period of the quasilinearization (affine_period_dop853) on the periodic system of known
+// monodromy with a forcing: x = P(psi) z, z' = B z + g (g constant) gives x' = A(psi) x + P(psi) g, the
+// transition matrix P(psi) exp(B psi) and the particular solution from x(0) = 0,
+// P(psi) (exp(B psi) - I) B^-1 g, at every sample azimuth. Order 8 (single pairs, the fine passes at
+// 96, 192, 384 steps), the fine pass's sample count a multiple of the outputs, every sample within a
+// small multiple of the end-point estimate; the error-controlled run meets its tolerance.
+TEST(FloquetIntegrator, AffinePeriodSamplesAndOrder) {
+  const Periodic p;
+  Eigen::VectorXd g(6);
+  g << 0.0, 0.3, 0.0, -0.2, 0.0, 0.5;
+  const Eigen::MatrixXd Binv = p.B.inverse();
+  auto exact = [&](double psi) {
+    const Eigen::MatrixXd P = (p.S * std::sin(psi)).exp(), E = (p.B * psi).exp();
+    Eigen::MatrixXd Z(6, 7);
+    Z.col(0) = P * (E - Eigen::MatrixXd::Identity(6, 6)) * Binv * g;
+    Z.rightCols(6) = P * E;
+    return Z;
+  };
+  auto Af = [&](double psi, Eigen::MatrixXd& out) {
+    out.resize(6, 7);
+    out.leftCols(6) = p.A(psi);
+    out.col(6) = (p.S * std::sin(psi)).exp() * g;
+  };
+  const int outputs = 48;
+  auto worst = [&](const AffinePeriod& r) {  // over the samples and the end, per part as the estimate
+    double e = 0.0;
+    for (int j = 0; j <= outputs; ++j) {
+      const Eigen::MatrixXd ref = exact(2 * M_PI * j / outputs);
+      const Eigen::MatrixXd& Z = j < outputs ? r.samples[static_cast<std::size_t>(j)] : r.end;
+      const double ep = j == 0 ? 0.0 : (Z.col(0) - ref.col(0)).cwiseAbs().maxCoeff() / ref.col(0).cwiseAbs().maxCoeff();
+      e = std::max({e, ep, rel_err(Z.rightCols(6), ref.rightCols(6))});
+    }
+    return e;
+  };
+  double prev = 0.0;
+  for (int N : {48, 96, 192}) {
+    const AffinePeriod r = affine_period_dop853(Af, 6, outputs, fixed_pair(N));
+    ASSERT_EQ(r.samples.size(), static_cast<std::size_t>(outputs));
+    EXPECT_EQ(r.info.steps, 2 * N);
+    EXPECT_EQ(r.info.total_steps, 3 * N);
+    EXPECT_EQ(r.info.evaluations, 12 * 3 * N);
+    const double e = worst(r);
+    std::printf("affine period: pair (%d, %d): estimate %.2e, largest error over the samples %.2e", N, 2 * N,
+                r.info.error_estimate, e);
+    if (prev > 0.0) std::printf(", order %.2f", std::log2(prev / e));
+    std::printf("\n");
+    EXPECT_LT(e, 3.0 * r.info.error_estimate) << N;
+    if (prev > 0.0) {
+      EXPECT_GT(std::log2(prev / e), 7.0) << N;
+    }
+    prev = e;
+  }
+  MonodromyOptions o;
+  o.tolerance = 1e-10;
+  o.initial_steps = outputs / 2;
+  const AffinePeriod r = affine_period_dop853(Af, 6, outputs, o);
+  EXPECT_TRUE(r.info.converged);
+  EXPECT_LE(r.info.error_estimate, 1e-10);
+  EXPECT_EQ(r.info.steps % outputs, 0);
+  EXPECT_LT(worst(r), 3e-10);
+  std::printf("affine period at tolerance 1e-10: %d fine steps (%ld in all), estimate %.2e, error %.2e\n", r.info.steps,
+              r.info.total_steps, r.info.error_estimate, worst(r));
+}
+
+// A stiff system at a step count outside DOP853's stability region: the first pair overflows, the
+// count is raised (four times, a new pair) until the passes are stable and the estimate is met.
+TEST(FloquetIntegrator, AffinePeriodRecoversFromAnUnstablePair) {
+  Eigen::MatrixXd A(2, 2);
+  A << 0.0, 1.0, -3600.0, -1.0;  // 60 per rev, lightly damped
+  auto Af = [&](double, Eigen::MatrixXd& out) {
+    out.resize(2, 3);
+    out.leftCols(2) = A;
+    out(0, 2) = 0.0, out(1, 2) = 1.0;
+  };
+  MonodromyOptions o;
+  o.tolerance = 1e-8;
+  o.initial_steps = 4;
+  const AffinePeriod r = affine_period_dop853(Af, 2, 8, o);
+  ASSERT_TRUE(r.info.converged);
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(3, 3);
+  aug.topLeftCorner(2, 2) = A;
+  aug(1, 2) = 1.0;
+  const Eigen::MatrixXd E = (aug * (2 * M_PI)).exp();
+  EXPECT_LT((r.end.rightCols(2) - E.topLeftCorner(2, 2)).cwiseAbs().maxCoeff() / E.topLeftCorner(2, 2).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((r.end.col(0) - E.topRightCorner(2, 1)).cwiseAbs().maxCoeff() / E.topRightCorner(2, 1).cwiseAbs().maxCoeff(), 1e-7);
+  std::printf("stiff system: %d fine steps, %ld in all\n", r.info.steps, r.info.total_steps);
+  EXPECT_GT(r.info.total_steps, r.info.steps + r.info.steps / 2);  // at least one pair was recomputed
+}

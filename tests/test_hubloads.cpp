@@ -69,7 +69,7 @@ std::unique_ptr<Run> run(const std::string& text, double mu) {
   out->c.hhc_frequency = out->s.c.rotor.blades;
   ResponseOptions ro;
   out->r = solve_periodic(*out->model, out->c, ro, out->s.labels, nullptr, mode_weights(out->s.modes));
-  EXPECT_TRUE(out->r.converged);
+  EXPECT_TRUE(out->r.converged) << out->r.failure;
   return out;
 }
 

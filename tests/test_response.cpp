@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <complex>
 #include <cstring>
 #include <algorithm>
@@ -171,6 +172,56 @@ TEST(ResponseFloquet, HoverLimit) {
         EXPECT_LT(best, 1e-6) << file << " " << to_string(a) << " eigenvalue " << e.real << " " << e.imag;
       }
     }
+  }
+}
+
+// The period of each quasilinearization iteration by DOP853 on the interpolated table (the default)
+// against CVODE (the integrator of sessions 1-11) and against CVODE at relative tolerance 1e-12, the
+// reference: the same iterations, the harmonics and the frozen-H Floquet exponents of the converged
+// response (soft- and stiff-in-plane blades, unsteady, mu 0.3; the same controls and N_c 1e-6).
+TEST(ResponseQuasilinearization, Dop853PeriodMatchesTightCvode) {
+  for (const auto& file : {kSoft, kStiff}) {
+    const double th0 = 8 * kDeg;
+    auto s = test_util::setup_from_file(file, th0);
+    ModelOptions mo;
+    mo.aero = AeroModel::unsteady;
+    const auto mm = s.model(mo);
+    Controls c;
+    c.mu = 0.3, c.theta0 = th0, c.theta1s = -4 * kDeg, c.theta1c = 1 * kDeg, c.lambda = 0.02;
+    const auto w = mode_weights(s.modes);
+    auto solve = [&](ResponseOptions::PeriodIntegrator pi, double rtol) {
+      ResponseOptions ro;
+      ro.period_integrator = pi;
+      if (rtol > 0.0) ro.rtol_start = ro.rtol_min = rtol;
+      auto r = solve_periodic(*mm.model, c, ro, s.labels, nullptr, w);
+      EXPECT_TRUE(r.converged) << r.failure;
+      return r;
+    };
+    using PI = ResponseOptions::PeriodIntegrator;
+    const ResponseResult ref = solve(PI::cvode, 1e-12), dop = solve(PI::dop853, 0.0), cv = solve(PI::cvode, 0.0);
+    ASSERT_EQ(dop.iterations, ref.iterations) << file;
+    ASSERT_EQ(cv.iterations, ref.iterations) << file;
+    auto harmonics = [&](const ResponseResult& r) {
+      return (r.y.c - ref.y.c).cwiseAbs().maxCoeff() / ref.y.c.cwiseAbs().maxCoeff();
+    };
+    auto exponents = [&](const ResponseResult& r) {
+      EXPECT_EQ(r.floquet.size(), ref.floquet.size());
+      double d = 0.0;
+      for (std::size_t i = 0; i < std::min(r.floquet.size(), ref.floquet.size()); ++i) {
+        EXPECT_EQ(r.floquet[i].branch, ref.floquet[i].branch) << file << " exponent " << i;
+        d = std::max(d, std::hypot(r.floquet[i].real - ref.floquet[i].real, r.floquet[i].imag - ref.floquet[i].imag));
+      }
+      return d;
+    };
+    const double hd = harmonics(dop), hc = harmonics(cv), fd = exponents(dop), fc = exponents(cv);
+    std::printf("%s: against CVODE 1e-12: harmonics DOP853 %.1e, CVODE %.1e; Floquet exponents DOP853 %.1e, "
+                "CVODE %.1e per rev\n", file.c_str(), hd, hc, fd, fc);
+    // The last iteration is integrated to the schedule's rtol (0.01 of the norm before it: 9e-8 on the
+    // soft-in-plane blade), an estimate of the error at the period end; measured: harmonics 1.9e-13
+    // and 6.3e-14, exponents 6.2e-11 and 2.5e-11 per rev (CVODE at the same schedule: 5.3e-8, 6.2e-9).
+    EXPECT_LT(hd, 1e-10) << file;
+    EXPECT_LT(fd, 1e-8) << file;
+    EXPECT_LE(fd, fc) << file;  // at least as close to the reference as CVODE at the same schedule
   }
 }
 

@@ -358,6 +358,47 @@ Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long
   return X;
 }
 
+// N uniform DOP853 steps of Z' = A Z + [f, 0] from Z(0) = [0, I] over the period (affine_period_dop853);
+// when samples is given, Z at every (N / outputs)-th step (N a multiple of outputs).
+Eigen::MatrixXd affine_pass(const std::function<void(double, Eigen::MatrixXd&)>& Af, int n, double T, int N, long& evals,
+                            int outputs = 0, std::vector<Eigen::MatrixXd>* samples = nullptr) {
+  using namespace dop853;
+  const double h = T / N;
+  const int last = stages - 1, every = samples ? N / outputs : 0;
+  constexpr int na = static_cast<int>(sizeof a / sizeof a[0]);
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n, n + 1), W(n, n + 1), Bf(n, n + 1);
+  Z.rightCols(n).setIdentity();
+  std::vector<Eigen::MatrixXd> K(static_cast<std::size_t>(stages), Eigen::MatrixXd(n, n + 1));
+  double f[stages];
+  const Eigen::MatrixXd* terms[stages];
+  if (samples) samples->assign(static_cast<std::size_t>(outputs), Eigen::MatrixXd());
+  auto stage = [&](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Kout) {
+    Af(psi, Bf);
+    Kout.noalias() = Bf.leftCols(n) * X;
+    Kout.col(0) += Bf.col(n);
+  };
+  for (int step = 0; step < N; ++step) {
+    if (samples && step % every == 0) (*samples)[static_cast<std::size_t>(step / every)] = Z;
+    const double t = step * h;
+    stage(t, Z, K[0]);
+    int e = 0;
+    for (int i = 1; i < stages; ++i) {
+      int nt = 0;
+      for (; e < na && a[e].i == i; ++e, ++nt) f[nt] = h * a[e].a, terms[nt] = &K[static_cast<std::size_t>(a[e].j)];
+      combine(W, Z, f, terms, nt);
+      // The last stage (c = 1) at the next step's start azimuth, the same double.
+      stage(i == last ? (step + 1) * h : t + c[i] * h, W, K[static_cast<std::size_t>(i)]);
+    }
+    int nt = 0;
+    for (int i = 0; i < stages; ++i)
+      if (b[i] != 0.0) f[nt] = h * b[i], terms[nt++] = &K[static_cast<std::size_t>(i)];
+    combine(W, Z, f, terms, nt);
+    Z.swap(W);
+  }
+  evals += static_cast<long>(stages) * N;
+  return Z;
+}
+
 // Accepted pair (N, 2N) by the Richardson estimate of a method of global order 4.
 template <class Pass>
 Eigen::MatrixXd richardson_order4(const Pass& pass, const MonodromyOptions& o, MonodromyInfo& inf) {
@@ -518,6 +559,58 @@ Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& S, const MonodromyO
   }
   if (info) *info = inf;
   return result;
+}
+
+AffinePeriod affine_period_dop853(const std::function<void(double, Eigen::MatrixXd&)>& Af, int n, int outputs,
+                                  const MonodromyOptions& o) {
+  if (n < 1 || outputs < 1 || !Af) throw std::invalid_argument("affine_period_dop853: n and outputs must be positive");
+  AffinePeriod res;
+  MonodromyInfo& inf = res.info;
+  // Coarse counts are multiples of `unit` so that the fine count 2N is a multiple of outputs.
+  const int unit = outputs % 2 == 0 ? outputs / 2 : outputs;
+  auto round_up = [unit](double steps) { return unit * std::max(1, static_cast<int>(std::ceil(steps / unit))); };
+  auto estimate = [n](const Eigen::MatrixXd& fine, const Eigen::MatrixXd& coarse) {
+    const double ep = max_abs(fine.col(0) - coarse.col(0)) / 63.0 / std::max(max_abs(fine.col(0)), 1e-300);
+    const double et = max_abs(fine.rightCols(n) - coarse.rightCols(n)) / 63.0 / std::max(max_abs(fine.rightCols(n)), 1e-300);
+    return std::max(ep, et);
+  };
+  int N = round_up(std::max(1, o.initial_steps));
+  Eigen::MatrixXd coarse = affine_pass(Af, n, o.period, N, inf.evaluations);
+  inf.total_steps = N;
+  for (;;) {
+    if (2 * N > o.max_steps) break;
+    res.end = affine_pass(Af, n, o.period, 2 * N, inf.evaluations, outputs, &res.samples);
+    inf.total_steps += 2 * N;
+    inf.steps = 2 * N;
+    inf.error_estimate = estimate(res.end, coarse);
+    if (!std::isfinite(inf.error_estimate)) {
+      // A pass outside the explicit method's stability region (a stiff system at a step count its
+      // eigenvalues do not allow): four times the steps, a new pair.
+      N *= 4;
+      if (2 * N > o.max_steps) break;
+      coarse = affine_pass(Af, n, o.period, N, inf.evaluations);
+      inf.total_steps += N;
+      continue;
+    }
+    if (inf.error_estimate <= o.tolerance) {
+      inf.converged = true;
+      break;
+    }
+    // As monodromy_lawson8: the h^8 law for half the tolerance, at most 4x the steps per retry; a
+    // doubling reuses the fine pass as the next coarse one.
+    const double grow = std::pow(2.0 * inf.error_estimate / o.tolerance, 0.125);
+    const int want = 2 * round_up(N * std::min(grow, 4.0));
+    if (want <= 4 * N) {
+      coarse.swap(res.end);
+      N *= 2;
+    } else {
+      N = want / 2;
+      if (2 * N > o.max_steps) break;
+      coarse = affine_pass(Af, n, o.period, N, inf.evaluations);
+      inf.total_steps += N;
+    }
+  }
+  return res;
 }
 
 Eigen::MatrixXd monodromy_magnus4(const std::function<void(double, Eigen::MatrixXd&)>& A, int n,

@@ -199,12 +199,14 @@ struct OdeData {
   int n;
   int threads;  // of the table's linearizations (ResponseOptions::threads)
   long rhs = 0;
+  long period_steps = 0;  // DOP853 steps of all passes (PeriodIntegrator::dop853)
   double jac_time = 0.0;
   Eigen::MatrixXd B;
   Eigen::VectorXd f;
   // Trigonometric table of [B f] (n x (n + 1)) over one period: columns a0, a1, b1, a2, b2, ...
   int table_n = 0;
   std::vector<Eigen::MatrixXd> table;
+  LocalTrigGrid grid;  // the table on 4 x table_n azimuths, for the DOP853 stages (build_grid)
   std::vector<Eigen::MatrixXd> slots;  // [B f] at each tabulated azimuth
 
   void build_table(int N) {
@@ -238,6 +240,12 @@ struct OdeData {
         table[static_cast<std::size_t>(2 * h)] += Bf * (2.0 * std::sin(h * psi) / N);
       }
     }
+  }
+  void build_grid() {
+    Eigen::MatrixXd C(static_cast<Eigen::Index>(n) * (n + 1), static_cast<Eigen::Index>(table.size()));
+    for (std::size_t k = 0; k < table.size(); ++k)
+      C.col(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::VectorXd>(table[k].data(), C.rows());
+    grid.build(C);
   }
   void eval_table(double psi) {
     Eigen::MatrixXd Bf = table[0];
@@ -319,7 +327,7 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
   FourierSeries HQ;  // [H; Q_f]: the H predictor's inputs
   const bool predictor = model.options().aero == AeroModel::unsteady && opt.h_predictor != 0.0;
   OdeData data{&model, &controls, &res.y, predictor ? &HQ : &res.H, &res.H_TS, opt.jacobian, opt.fd_step,
-               predictor ? opt.h_predictor : 0.0, n, opt.threads, 0, 0.0, {}, {}, 0, {}, {}};
+               predictor ? opt.h_predictor : 0.0, n, opt.threads, 0, 0, 0.0, {}, {}, 0, {}, {}, {}};
   AdamsIntegrator cv(static_cast<long>(n) * (n + 1), rhs, &data);
   auto reset_Z = [&]() {
     Eigen::Map<Eigen::MatrixXd> z(cv.state(), n, n + 1);
@@ -334,6 +342,32 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
   auto integrate = [&](double tol, std::vector<Eigen::MatrixXd>& Zs, Eigen::MatrixXd& PhiOut,
                        Eigen::VectorXd& p2pi) -> bool {
     if (opt.tabulate > 0) data.build_table(opt.tabulate | 1);
+    if (opt.tabulate > 0 && opt.period_integrator == ResponseOptions::PeriodIntegrator::dop853) {
+      data.build_grid();
+      MonodromyOptions mo;
+      mo.tolerance = tol;
+      // The first pair's fine pass at no fewer than N steps (one per sample) and, for a stiff blade,
+      // enough that h times the spectral radius of the psi-averaged B is at most 2 (inside the explicit
+      // method's stability region; the step doubling then controls the error).
+      const double rho = data.table[0].leftCols(n).eigenvalues().cwiseAbs().maxCoeff();
+      mo.initial_steps = std::max(N / 2, static_cast<int>(std::ceil(2 * kPi * rho / 2.0 / 2.0)));
+      mo.max_steps = 1 << 13;  // h = 7.7e-4 rad: beyond it the iterate, not the step, is the problem
+      AffinePeriod ap = affine_period_dop853(
+          [&data](double psi, Eigen::MatrixXd& Bf) { data.grid.eval(psi, Bf.data()); }, n, N, mo);
+      if (!ap.info.converged) {
+        res.failure = std::isfinite(ap.info.error_estimate)
+                          ? "DOP853 period: error estimate " + std::to_string(ap.info.error_estimate) + " above " +
+                                std::to_string(tol) + " at " + std::to_string(ap.info.steps) + " steps"
+                          : "DOP853 period: the transition matrix is not finite at " +
+                                std::to_string(ap.info.steps) + " steps (a diverging iterate)";
+        return false;
+      }
+      Zs = std::move(ap.samples);
+      PhiOut = ap.end.rightCols(n);
+      p2pi = ap.end.col(0);
+      data.period_steps += ap.info.total_steps;
+      return true;
+    }
     reset_Z();
     cv.reinit(0.0);
     cv.set_tolerances(tol, tol * 1e-3);
@@ -377,6 +411,7 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
     }
     Eigen::VectorXd p2pi;
     std::vector<Eigen::MatrixXd> Zs;
+    const long steps_before = data.period_steps;
     if (!integrate(rtol, Zs, Phi, p2pi)) break;
     Eigen::MatrixXd samples(m, N);
     // Periodicity (3.33): (I - Phi) q(0) = p(2 pi).
@@ -393,6 +428,7 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
     FourierSeries ynew = fourier_fit(samples, nh);
     IterationRecord rec;
     rec.rtol = rtol;
+    rec.period_steps = data.period_steps - steps_before;
     const Eigen::MatrixXd M1 = res.y.magnitudes(), M2 = ynew.magnitudes();
     rec.norm = (M2 - M1).norm();  // Eqn 3.38
     const double S1 = M1.sum(), S2 = M2.sum();
@@ -400,9 +436,12 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
     res.history.push_back(rec);
     res.y = ynew;
     res.iterations = it;
-    if (opt.verbose)
+    if (opt.verbose) {
       std::cerr << "  iteration " << it << ": norm " << rec.norm << ", sum change " << rec.sum_change_percent
-                << " %, rtol " << rtol << "\n";
+                << " %, rtol " << rtol;
+      if (rec.period_steps > 0) std::cerr << ", DOP853 steps " << rec.period_steps;
+      std::cerr << "\n";
+    }
     if (!std::isfinite(rec.norm)) {
       res.failure = "iterate is not finite";
       break;

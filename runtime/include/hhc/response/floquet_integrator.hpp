@@ -154,4 +154,28 @@ std::vector<int> lawson8_column_blocks(int n, int threads);
 Eigen::MatrixXd lawson8_steps(const SplitPeriodicSystem& system, int steps, double period = 2.0 * M_PI,
                               long* evaluations = nullptr);
 
+// One period of the affine periodic system x' = A(psi) x + f(psi) (n states), as each iteration of the
+// quasilinearization needs it (Eqns 3.29-3.33): Z = [p, Phi] (n x (n + 1)), Z(0) = [0, I],
+// Z' = A(psi) Z + [f(psi), 0], so column 0 is the particular solution from p(0) = 0 and the others the
+// transition matrix. Integrated by DOP853 (the tableau of monodromy_lawson8, here with A0 = 0: the
+// explicit method itself, global error c8 h^8 + ...) in uniform steps, a multiple of `outputs`, so that
+// Z is sampled at psi_j = period j / outputs. The step count from step doubling: passes with N and 2N
+// steps (2N a multiple of outputs; the first 2N the smallest multiple of outputs not below
+// 2 options.initial_steps); the estimate of the fine pass's error at the period end is
+// |Z(2N) - Z(N)| / 63 relative to the largest entry, separately for the particular solution (column 0)
+// and the transition matrix, the larger of the two (they differ in size by orders of magnitude: one
+// norm over both would leave the particular solution unchecked). Above options.tolerance, the fine count
+// is raised to the h^8 law's prediction for half the tolerance (rounded up to a multiple of outputs, at
+// least doubled, at most 4x per retry), the fine pass reused as the next coarse one when that is a
+// doubling; a pair whose estimate is not finite (a step count outside the method's stability region
+// for a stiff system) is recomputed with four times the steps. The fine pass's samples and end point are returned (not extrapolated: the samples and the
+// end are of one pass). Af(psi, out) fills the n x (n + 1) matrix [A(psi), f(psi)].
+struct AffinePeriod {
+  std::vector<Eigen::MatrixXd> samples;  // Z(period j / outputs), j = 0 .. outputs - 1
+  Eigen::MatrixXd end;                   // Z(period)
+  MonodromyInfo info;                    // steps: the fine pass; total_steps: all passes
+};
+AffinePeriod affine_period_dop853(const std::function<void(double, Eigen::MatrixXd&)>& Af, int n, int outputs,
+                                  const MonodromyOptions& options = {});
+
 }  // namespace hhc::response

@@ -35,11 +35,21 @@ struct ResponseOptions {
   int max_iterations = 40;
   JacobianMode jacobian = JacobianMode::analytic;
   double fd_step = 1e-6;       // relative step of the central differences (JacobianMode::fd)
-  double rtol_start = 1e-6, rtol_min = 1e-11;  // CVODE relative tolerance, tightened with the norm
+  // Integration tolerance of each iteration's period, tightened with the norm (section 3.4.2): CVODE's
+  // relative tolerance, or the bound on DOP853's estimated error (period_integrator).
+  double rtol_start = 1e-6, rtol_min = 1e-11;
   bool floquet = true;
   // B(psi), f(psi) tabulated at this many uniform azimuths per iteration and evaluated by
   // trigonometric interpolation inside the integrator (odd; 0: evaluate the model at every step).
   int tabulate = 65;
+  // The period of each quasilinearization iteration (the transition matrix and the particular
+  // solution together, 3.29-3.33) with a table: dop853 (the default) = DOP853 in uniform steps on the
+  // locally interpolated table (LocalTrigGrid), the step count from step doubling so that the
+  // estimated error at the period end is below the iteration's rtol (affine_period_dop853,
+  // floquet_integrator.hpp); cvode = CVODE Adams at relative tolerance rtol (absolute 1e-3 rtol) on
+  // the series, the integrator of sessions 1-11, kept as the reference. Without a table (tabulate = 0)
+  // always CVODE, which then evaluates the model at its own steps.
+  enum class PeriodIntegrator { dop853, cvode } period_integrator = PeriodIntegrator::dop853;
   // Within an iteration the unsteady loads use H_f + h_predictor (Q - Q_f) (the same fixed point
   // as frozen H, faster convergence); Floquet always uses the frozen-H linearization.
   double h_predictor = 0.5;
@@ -88,7 +98,8 @@ struct FloquetExponent {
 struct IterationRecord {
   double norm = 0.0;  // Eqn 3.38: change of the harmonic magnitudes from the previous iterate
   double sum_change_percent = 0.0;  // Eqn 3.36
-  double rtol = 0.0;  // quasilinearization: CVODE relative tolerance of the iteration
+  double rtol = 0.0;  // quasilinearization: the integration tolerance of the iteration
+  long period_steps = 0;  // quasilinearization with the DOP853 period: its steps, all passes
   double residual = 0.0;  // harmonic balance: max |harmonic of R| before the Newton step
 };
 
