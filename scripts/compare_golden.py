@@ -11,13 +11,17 @@ kind, with where it is:
   to the largest entry of the same key), hub and root loads (relative to the largest value of the
   same load component), C_T / C_P / C_H (relative, values above 1e-6), structural exponents and
   eigenvalues (per rev, absolute; `floquet[]` and `eigenvalues[]`), floquet_max_real (absolute),
-  percentages (absolute percentage points), and changed iteration or evaluation counts.
+  percentages (absolute percentage points), HHC transfer matrices (`T*`, `block_form`, `transfer`:
+  relative to the largest entry of the same key), HHC vibration vectors (`Z*`: relative likewise),
+  HHC control angles (`theta_deg[]`, `theta*_deg[]`: deg, absolute), and every other number
+  (relative to the largest entry of the same key: "other").
 
 Residual norms and timings are left out (they move by up to 100 % of themselves near their floors),
 and so are the aerodynamic exponents (`floquet_aerodynamic`, `aerodynamic_eigenvalues`: see
-scripts/compare_floquet.py). Also listed: changed strings and residual-history lengths, and the
-files (any kind) that differ in bytes. Exit 0 always: a summary, not a check (scripts/golden.py is
-the check).
+scripts/compare_floquet.py). Also listed: changed strings, flags and nulls, keys only in one tree,
+residual-history lengths, and the files (any kind) that differ in bytes or exist in one tree only.
+CSV contents are not parsed (the JSON files carry the same numbers). Exit 0: a summary, not a check
+(scripts/golden.py is the check); 2 on a usage error.
 """
 import json
 import os
@@ -65,9 +69,15 @@ def kind(key):
         return "floquet_max_real, per rev"
     if "percent" in key:
         return "percentages, points"
-    if key.endswith("iterations") or key.endswith("evaluations"):
+    if key.endswith("iterations") or key.endswith("evaluations") or key.endswith("responses"):
         return "counts"
-    return None
+    if re.search(r"theta\w*_deg\[\d+\]$", key):
+        return "HHC control angles, deg"
+    if re.search(r"\.(T\w*|block_form|transfer)(\.\w+)*(\[\d+\])+$", key):
+        return "HHC transfer matrices, relative"
+    if re.search(r"\.Z\w*(\[\d+\])+$", key):
+        return "HHC vibration vectors, relative"
+    return "other, relative"
 
 
 def main(argv):
@@ -101,17 +111,22 @@ def main(argv):
                     group_max[g] = max(group_max.get(g, 0.0), abs(v))
                     c = component(k)
                     comp_max[c] = max(comp_max.get(c, 0.0), abs(v))
+            for k in sorted(set(b) - set(a)):
+                strings.append(f"{rel}:{k}: only in NEW ({b[k]!r})")
             for k, v in a.items():
-                w = b.get(k)
+                if k not in b:
+                    strings.append(f"{rel}:{k}: only in OLD ({v!r})")
+                    continue
+                w = b[k]
                 if not number(v) or not number(w):
-                    if v != w and (isinstance(v, str) or isinstance(w, str)):
+                    if v != w:
                         strings.append(f"{rel}:{k}: {v!r} -> {w!r}")
                     continue
                 kd = kind(k)
                 if kd is None:
                     continue
                 d = abs(v - w)
-                if kd.startswith("generalized"):
+                if kd.startswith("generalized") or kd.endswith("relative") and not kd.startswith("C_T"):
                     d /= max(group_max[re.sub(r"\[\d+\]", "[]", k)], 1e-300)
                 elif kd.startswith("hub and root"):
                     cm = comp_max[component(k)]
@@ -127,11 +142,16 @@ def main(argv):
             for k in ("residual_history",):
                 if isinstance(A, dict) and k in A and k in B and len(A[k]) != len(B[k]):
                     lengths.append(f"{rel}: {len(A[k])} -> {len(B[k])}")
+    for root, _, files in sorted(os.walk(new)):
+        for f in sorted(files):
+            rel = os.path.relpath(os.path.join(root, f), new)
+            if not os.path.exists(os.path.join(old, rel)):
+                differing.append(rel + " (only in NEW)")
     print(f"{len(differing)} files differ")
     for kd in sorted(worst):
         d, where = worst[kd]
         print(f"  {kd}: {d:.2e}  ({where})")
-    print("strings changed:" if strings else "strings changed: none")
+    print("strings, flags, nulls and keys changed:" if strings else "strings, flags, nulls and keys changed: none")
     for s in strings:
         print("  " + s)
     print("residual_history lengths changed: " + (", ".join(lengths) if lengths else "none"))

@@ -315,7 +315,7 @@ TEST(FloquetIntegrator, AffinePeriodSamplesAndOrder) {
     ASSERT_EQ(r.samples.size(), static_cast<std::size_t>(outputs));
     EXPECT_EQ(r.info.steps, 2 * N);
     EXPECT_EQ(r.info.total_steps, 3 * N);
-    EXPECT_EQ(r.info.evaluations, 12 * 3 * N);
+    EXPECT_EQ(r.info.evaluations, (11 * N + 1) + (11 * 2 * N + 1));  // the last stage serves the next step
     const double e = worst(r);
     std::printf("affine period: pair (%d, %d): estimate %.2e, largest error over the samples %.2e", N, 2 * N,
                 r.info.error_estimate, e);
@@ -337,13 +337,72 @@ TEST(FloquetIntegrator, AffinePeriodSamplesAndOrder) {
   EXPECT_LT(worst(r), 3e-10);
   std::printf("affine period at tolerance 1e-10: %d fine steps (%ld in all), estimate %.2e, error %.2e\n", r.info.steps,
               r.info.total_steps, r.info.error_estimate, worst(r));
+  // Odd sample count: coarse counts multiples of 7, fine ones of 14; sample j at 2 pi j / 7.
+  MonodromyOptions o7;
+  o7.tolerance = 1e-9;
+  o7.initial_steps = 30;
+  const AffinePeriod r7 = affine_period_dop853(Af, 6, 7, o7);
+  ASSERT_TRUE(r7.info.converged);
+  ASSERT_EQ(r7.samples.size(), 7u);
+  EXPECT_EQ(r7.info.steps % 14, 0);
+  double e7 = 0.0;
+  for (int j = 1; j < 7; ++j) {
+    const Eigen::MatrixXd ref = exact(2 * M_PI * j / 7);
+    e7 = std::max({e7, rel_err(r7.samples[static_cast<std::size_t>(j)].rightCols(6), ref.rightCols(6)),
+                   rel_err(r7.samples[static_cast<std::size_t>(j)].col(0), ref.col(0))});
+  }
+  std::printf("7 samples: %d fine steps, estimate %.2e, largest sample error %.2e\n", r7.info.steps, r7.info.error_estimate, e7);
+  EXPECT_LT(e7, 3e-9);
 }
 
-// A stiff system at a step count outside DOP853's stability region: the first pair overflows, the
-// count is raised (four times, a new pair) until the passes are stable and the estimate is met.
-TEST(FloquetIntegrator, AffinePeriodRecoversFromAnUnstablePair) {
+// A pair that is not finite (here: A returns NaN during the first pair, as an overflowing pass or a
+// diverging iterate gives) is recomputed at four times the steps, a new pair: the exact sequence
+// 4 + 8 (not finite), then 16 + 32 (accepted) on a smooth constant system.
+TEST(FloquetIntegrator, AffinePeriodRecomputesANonFinitePair) {
   Eigen::MatrixXd A(2, 2);
-  A << 0.0, 1.0, -3600.0, -1.0;  // 60 per rev, lightly damped
+  A << 0.0, 1.0, -4.0, -0.2;
+  long calls = 0;
+  const long first_pair = (11 * 4 + 1) + (11 * 8 + 1);
+  auto Af = [&](double, Eigen::MatrixXd& out) {
+    out.resize(2, 3);
+    out.leftCols(2) = A;
+    out(0, 2) = 0.0, out(1, 2) = 1.0;
+    if (calls++ < first_pair) out(1, 0) = std::nan("");
+  };
+  MonodromyOptions o;
+  o.tolerance = 1e-6;
+  o.initial_steps = 4;
+  const AffinePeriod r = affine_period_dop853(Af, 2, 8, o);
+  ASSERT_TRUE(r.info.converged);
+  EXPECT_EQ(r.info.steps, 32);
+  EXPECT_EQ(r.info.total_steps, 4 + 8 + 16 + 32);
+  EXPECT_TRUE(r.end.allFinite());
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(3, 3);
+  aug.topLeftCorner(2, 2) = A;
+  aug(1, 2) = 1.0;
+  const Eigen::MatrixXd E = (aug * (2 * M_PI)).exp();
+  EXPECT_LT((r.end.rightCols(2) - E.topLeftCorner(2, 2)).cwiseAbs().maxCoeff() / E.topLeftCorner(2, 2).cwiseAbs().maxCoeff(), 1e-6);
+  // Never finite: not converged, the estimate +inf, at the last fine pass below max_steps.
+  calls = -1000000000L;
+  o.max_steps = 128;
+  const AffinePeriod bad = affine_period_dop853(Af, 2, 8, o);
+  EXPECT_FALSE(bad.info.converged);
+  EXPECT_FALSE(std::isfinite(bad.info.error_estimate));
+  EXPECT_EQ(bad.info.steps, 128);  // 4 + 8, 16 + 32, 64 + 128, then 256 + 512 would exceed 128
+  // A first pair beyond max_steps: nothing integrated, not converged, estimate +inf.
+  o.initial_steps = 100;
+  const AffinePeriod none = affine_period_dop853(Af, 2, 8, o);
+  EXPECT_FALSE(none.info.converged);
+  EXPECT_EQ(none.info.steps, 0);
+  EXPECT_FALSE(std::isfinite(none.info.error_estimate));
+}
+
+// A stiff, lightly damped system (60 per rev) from a start far below what its accuracy needs: the step
+// count grows (at most 4x per retry) to the tolerance, and the result matches the exponential of the
+// augmented matrix within the estimate.
+TEST(FloquetIntegrator, AffinePeriodOnAStiffSystem) {
+  Eigen::MatrixXd A(2, 2);
+  A << 0.0, 1.0, -3600.0, -1.0;
   auto Af = [&](double, Eigen::MatrixXd& out) {
     out.resize(2, 3);
     out.leftCols(2) = A;
@@ -358,8 +417,11 @@ TEST(FloquetIntegrator, AffinePeriodRecoversFromAnUnstablePair) {
   aug.topLeftCorner(2, 2) = A;
   aug(1, 2) = 1.0;
   const Eigen::MatrixXd E = (aug * (2 * M_PI)).exp();
-  EXPECT_LT((r.end.rightCols(2) - E.topLeftCorner(2, 2)).cwiseAbs().maxCoeff() / E.topLeftCorner(2, 2).cwiseAbs().maxCoeff(), 1e-7);
-  EXPECT_LT((r.end.col(0) - E.topRightCorner(2, 1)).cwiseAbs().maxCoeff() / E.topRightCorner(2, 1).cwiseAbs().maxCoeff(), 1e-7);
-  std::printf("stiff system: %d fine steps, %ld in all\n", r.info.steps, r.info.total_steps);
-  EXPECT_GT(r.info.total_steps, r.info.steps + r.info.steps / 2);  // at least one pair was recomputed
+  const double ephi = (r.end.rightCols(2) - E.topLeftCorner(2, 2)).cwiseAbs().maxCoeff() / E.topLeftCorner(2, 2).cwiseAbs().maxCoeff();
+  const double ep = (r.end.col(0) - E.topRightCorner(2, 1)).cwiseAbs().maxCoeff() / E.topRightCorner(2, 1).cwiseAbs().maxCoeff();
+  std::printf("stiff system: %d fine steps, %ld in all; errors %.2e (transition), %.2e (particular), estimate %.2e\n",
+              r.info.steps, r.info.total_steps, ephi, ep, r.info.error_estimate);
+  EXPECT_LT(ephi, 1e-8);
+  EXPECT_LT(ep, 1e-8);
+  EXPECT_LE(std::max(ephi, ep), r.info.error_estimate);
 }

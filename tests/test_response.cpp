@@ -201,6 +201,8 @@ TEST(ResponseQuasilinearization, Dop853PeriodMatchesTightCvode) {
     const ResponseResult ref = solve(PI::cvode, 1e-12), dop = solve(PI::dop853, 0.0), cv = solve(PI::cvode, 0.0);
     ASSERT_EQ(dop.iterations, ref.iterations) << file;
     ASSERT_EQ(cv.iterations, ref.iterations) << file;
+    for (const auto& h : dop.history) EXPECT_GE(h.period_steps, 72) << file;  // at least the pair 24 + 48
+    for (const auto& h : cv.history) EXPECT_EQ(h.period_steps, 0) << file;
     auto harmonics = [&](const ResponseResult& r) {
       return (r.y.c - ref.y.c).cwiseAbs().maxCoeff() / ref.y.c.cwiseAbs().maxCoeff();
     };
@@ -219,8 +221,8 @@ TEST(ResponseQuasilinearization, Dop853PeriodMatchesTightCvode) {
     // The last iteration is integrated to the schedule's rtol (0.01 of the norm before it: 9e-8 on the
     // soft-in-plane blade), an estimate of the error at the period end; measured: harmonics 1.9e-13
     // and 6.3e-14, exponents 6.2e-11 and 2.5e-11 per rev (CVODE at the same schedule: 5.3e-8, 6.2e-9).
-    EXPECT_LT(hd, 1e-10) << file;
-    EXPECT_LT(fd, 1e-8) << file;
+    EXPECT_LT(hd, 1e-11) << file;
+    EXPECT_LT(fd, 1e-9) << file;
     EXPECT_LE(fd, fc) << file;  // at least as close to the reference as CVODE at the same schedule
   }
 }

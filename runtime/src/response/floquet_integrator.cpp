@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 namespace hhc::response {
@@ -359,35 +360,42 @@ Eigen::MatrixXd lawson8_pass(const SplitPeriodicSystem& S, double T, int N, long
 }
 
 // N uniform DOP853 steps of Z' = A Z + [f, 0] from Z(0) = [0, I] over the period (affine_period_dop853);
-// when samples is given, Z at every (N / outputs)-th step (N a multiple of outputs).
+// when samples is given, Z at every (N / outputs)-th step (N a multiple of outputs). The last stage of a
+// step (c = 1) is at the next step's start azimuth, the same double: its [A f] serves the next step's
+// first stage too, so a pass calls Af 11 N + 1 times.
 Eigen::MatrixXd affine_pass(const std::function<void(double, Eigen::MatrixXd&)>& Af, int n, double T, int N, long& evals,
                             int outputs = 0, std::vector<Eigen::MatrixXd>* samples = nullptr) {
   using namespace dop853;
   const double h = T / N;
   const int last = stages - 1, every = samples ? N / outputs : 0;
   constexpr int na = static_cast<int>(sizeof a / sizeof a[0]);
-  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n, n + 1), W(n, n + 1), Bf(n, n + 1);
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n, n + 1), W(n, n + 1), Bf(n, n + 1), Bend(n, n + 1);
   Z.rightCols(n).setIdentity();
   std::vector<Eigen::MatrixXd> K(static_cast<std::size_t>(stages), Eigen::MatrixXd(n, n + 1));
   double f[stages];
   const Eigen::MatrixXd* terms[stages];
   if (samples) samples->assign(static_cast<std::size_t>(outputs), Eigen::MatrixXd());
-  auto stage = [&](double psi, const Eigen::MatrixXd& X, Eigen::MatrixXd& Kout) {
-    Af(psi, Bf);
-    Kout.noalias() = Bf.leftCols(n) * X;
-    Kout.col(0) += Bf.col(n);
+  auto apply = [n](const Eigen::MatrixXd& Bfv, const Eigen::MatrixXd& X, Eigen::MatrixXd& Kout) {
+    Kout.noalias() = Bfv.leftCols(n) * X;
+    Kout.col(0) += Bfv.col(n);
   };
+  Af(0.0, Bend);
   for (int step = 0; step < N; ++step) {
     if (samples && step % every == 0) (*samples)[static_cast<std::size_t>(step / every)] = Z;
     const double t = step * h;
-    stage(t, Z, K[0]);
+    apply(Bend, Z, K[0]);  // [A f] at t: the previous step's last stage (or psi = 0)
     int e = 0;
     for (int i = 1; i < stages; ++i) {
       int nt = 0;
       for (; e < na && a[e].i == i; ++e, ++nt) f[nt] = h * a[e].a, terms[nt] = &K[static_cast<std::size_t>(a[e].j)];
       combine(W, Z, f, terms, nt);
-      // The last stage (c = 1) at the next step's start azimuth, the same double.
-      stage(i == last ? (step + 1) * h : t + c[i] * h, W, K[static_cast<std::size_t>(i)]);
+      if (i == last) {
+        Af((step + 1) * h, Bend);  // c = 1: the next step's start azimuth, the same double as its t
+        apply(Bend, W, K[static_cast<std::size_t>(i)]);
+      } else {
+        Af(t + c[i] * h, Bf);
+        apply(Bf, W, K[static_cast<std::size_t>(i)]);
+      }
     }
     int nt = 0;
     for (int i = 0; i < stages; ++i)
@@ -395,7 +403,7 @@ Eigen::MatrixXd affine_pass(const std::function<void(double, Eigen::MatrixXd&)>&
     combine(W, Z, f, terms, nt);
     Z.swap(W);
   }
-  evals += static_cast<long>(stages) * N;
+  evals += static_cast<long>(stages - 1) * N + 1;
   return Z;
 }
 
@@ -570,11 +578,15 @@ AffinePeriod affine_period_dop853(const std::function<void(double, Eigen::Matrix
   const int unit = outputs % 2 == 0 ? outputs / 2 : outputs;
   auto round_up = [unit](double steps) { return unit * std::max(1, static_cast<int>(std::ceil(steps / unit))); };
   auto estimate = [n](const Eigen::MatrixXd& fine, const Eigen::MatrixXd& coarse) {
+    // Not finite (an overflowing pass): +inf, explicitly (maxCoeff over NaN is undefined).
+    if (!fine.allFinite() || !coarse.allFinite()) return std::numeric_limits<double>::infinity();
     const double ep = max_abs(fine.col(0) - coarse.col(0)) / 63.0 / std::max(max_abs(fine.col(0)), 1e-300);
     const double et = max_abs(fine.rightCols(n) - coarse.rightCols(n)) / 63.0 / std::max(max_abs(fine.rightCols(n)), 1e-300);
     return std::max(ep, et);
   };
   int N = round_up(std::max(1, o.initial_steps));
+  inf.error_estimate = std::numeric_limits<double>::infinity();  // until a pair is compared
+  if (2 * N > o.max_steps) return res;
   Eigen::MatrixXd coarse = affine_pass(Af, n, o.period, N, inf.evaluations);
   inf.total_steps = N;
   for (;;) {
@@ -601,7 +613,7 @@ AffinePeriod affine_period_dop853(const std::function<void(double, Eigen::Matrix
     const double grow = std::pow(2.0 * inf.error_estimate / o.tolerance, 0.125);
     const int want = 2 * round_up(N * std::min(grow, 4.0));
     if (want <= 4 * N) {
-      coarse.swap(res.end);
+      coarse = res.end;  // a copy: res.end stays the fine pass of res.samples if the loop stops here
       N *= 2;
     } else {
       N = want / 2;

@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "hhc/constants.hpp"
@@ -349,17 +351,23 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
       // The first pair's fine pass at no fewer than N steps (one per sample) and, for a stiff blade,
       // enough that h times the spectral radius of the psi-averaged B is at most 2 (inside the explicit
       // method's stability region; the step doubling then controls the error).
-      const double rho = data.table[0].leftCols(n).eigenvalues().cwiseAbs().maxCoeff();
-      mo.initial_steps = std::max(N / 2, static_cast<int>(std::ceil(2 * kPi * rho / 2.0 / 2.0)));
       mo.max_steps = 1 << 13;  // h = 7.7e-4 rad: beyond it the iterate, not the step, is the problem
+      const Eigen::MatrixXd& Bmean = data.table[0];
+      const double rho = Bmean.allFinite() ? Bmean.leftCols(n).eigenvalues().cwiseAbs().maxCoeff() : 0.0;
+      const double stable = std::isfinite(rho) ? std::ceil(2 * kPi * rho / 2.0 / 2.0) : 0.0;
+      mo.initial_steps = std::max(N / 2, static_cast<int>(std::min(stable, static_cast<double>(mo.max_steps))));
       AffinePeriod ap = affine_period_dop853(
           [&data](double psi, Eigen::MatrixXd& Bf) { data.grid.eval(psi, Bf.data()); }, n, N, mo);
       if (!ap.info.converged) {
-        res.failure = std::isfinite(ap.info.error_estimate)
-                          ? "DOP853 period: error estimate " + std::to_string(ap.info.error_estimate) + " above " +
-                                std::to_string(tol) + " at " + std::to_string(ap.info.steps) + " steps"
-                          : "DOP853 period: the transition matrix is not finite at " +
-                                std::to_string(ap.info.steps) + " steps (a diverging iterate)";
+        std::ostringstream msg;
+        msg << std::setprecision(3) << "DOP853 period: ";
+        if (ap.info.steps == 0)
+          msg << "more than " << mo.max_steps << " steps needed for stability (spectral radius " << rho << ")";
+        else if (std::isfinite(ap.info.error_estimate))
+          msg << "error estimate " << ap.info.error_estimate << " above " << tol << " at " << ap.info.steps << " steps";
+        else
+          msg << "the transition matrix is not finite at " << ap.info.steps << " steps (a diverging iterate)";
+        res.failure = msg.str();
         return false;
       }
       Zs = std::move(ap.samples);

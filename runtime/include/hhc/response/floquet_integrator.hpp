@@ -72,9 +72,10 @@ struct MonodromyOptions {
 
 struct MonodromyInfo {
   int steps = 0;              // steps of the finer integration of the accepted pair (N, 2N)
-  double error_estimate = 0;  // Richardson estimate of its relative error (the extrapolation's is smaller)
+  double error_estimate = 0;  // estimate of its relative error (Magnus, Lawson RK4: the extrapolation's is
+                              // smaller; affine_period_dop853: the larger of its two parts')
   long evaluations = 0;       // calls of A (split systems: products N X)
-  long total_steps = 0;       // steps of all passes (monodromy_lawson8; the others leave it 0)
+  long total_steps = 0;       // steps of all passes (monodromy_lawson8, affine_period_dop853; the others leave it 0)
   bool converged = false;     // error_estimate <= tolerance within max_steps
 };
 
@@ -158,18 +159,26 @@ Eigen::MatrixXd lawson8_steps(const SplitPeriodicSystem& system, int steps, doub
 // quasilinearization needs it (Eqns 3.29-3.33): Z = [p, Phi] (n x (n + 1)), Z(0) = [0, I],
 // Z' = A(psi) Z + [f(psi), 0], so column 0 is the particular solution from p(0) = 0 and the others the
 // transition matrix. Integrated by DOP853 (the tableau of monodromy_lawson8, here with A0 = 0: the
-// explicit method itself, global error c8 h^8 + ...) in uniform steps, a multiple of `outputs`, so that
-// Z is sampled at psi_j = period j / outputs. The step count from step doubling: passes with N and 2N
-// steps (2N a multiple of outputs; the first 2N the smallest multiple of outputs not below
-// 2 options.initial_steps); the estimate of the fine pass's error at the period end is
-// |Z(2N) - Z(N)| / 63 relative to the largest entry, separately for the particular solution (column 0)
-// and the transition matrix, the larger of the two (they differ in size by orders of magnitude: one
-// norm over both would leave the particular solution unchecked). Above options.tolerance, the fine count
-// is raised to the h^8 law's prediction for half the tolerance (rounded up to a multiple of outputs, at
-// least doubled, at most 4x per retry), the fine pass reused as the next coarse one when that is a
-// doubling; a pair whose estimate is not finite (a step count outside the method's stability region
-// for a stiff system) is recomputed with four times the steps. The fine pass's samples and end point are returned (not extrapolated: the samples and the
-// end are of one pass). Af(psi, out) fills the n x (n + 1) matrix [A(psi), f(psi)].
+// explicit method itself, global error c8 h^8 + ...) in uniform steps whose count is a multiple of
+// `outputs`, so that Z is sampled at psi_j = period j / outputs. The step count from step doubling:
+// passes with N and 2N steps, N a multiple of outputs / 2 (outputs even) or of outputs (odd), so 2N is a
+// multiple of outputs (of 2 outputs when outputs is odd); the first N the smallest such count not below
+// options.initial_steps. The estimate of the fine pass's error at the period end is |Z(2N) - Z(N)| / 63
+// relative to the largest entry, separately for the particular solution (column 0) and the transition
+// matrix, the larger of the two (they differ in size by orders of magnitude: one norm over both would
+// leave the particular solution unchecked). For a method of order 8 the error ratio of the two passes
+// would be 255; 63 (order 6) is the conservative divisor of monodromy_lawson8 (the h^9 term is not small
+// at the step counts used), so the estimate is about 2-4x the actual error (measured 2.3-2.6x,
+// tests/test_floquet_integrator.cpp). It covers the integration of the given Af, not Af's own error (a
+// table interpolation's, about 3e-11 for the quasilinearization's, is a floor for tight tolerances).
+// Above options.tolerance the fine count is raised to the h^8 law's prediction for half the tolerance
+// (rounded up as above, at most 4x per retry), the fine pass reused as the next coarse one when that is
+// a doubling; a pair that is not finite (a step count outside the method's stability region for a stiff
+// system, or a diverging A) is recomputed with four times the steps. Stops, not converged, when the
+// next fine pass would exceed options.max_steps (error_estimate +inf when no pair was compared). The
+// fine pass's samples and end point are returned (not extrapolated: the samples and the end are of one
+// pass). Af(psi, out) fills the n x (n + 1) matrix [A(psi), f(psi)]; a pass calls it 11 N + 1 times
+// (MonodromyInfo::evaluations).
 struct AffinePeriod {
   std::vector<Eigen::MatrixXd> samples;  // Z(period j / outputs), j = 0 .. outputs - 1
   Eigen::MatrixXd end;                   // Z(period)

@@ -39,8 +39,8 @@ struct ResponseOptions {
   // relative tolerance, or the bound on DOP853's estimated error (period_integrator).
   double rtol_start = 1e-6, rtol_min = 1e-11;
   bool floquet = true;
-  // B(psi), f(psi) tabulated at this many uniform azimuths per iteration and evaluated by
-  // trigonometric interpolation inside the integrator (odd; 0: evaluate the model at every step).
+  // B(psi), f(psi) tabulated at this many uniform azimuths per iteration and taken from their
+  // trigonometric interpolant inside the integrator (odd; 0: evaluate the model at every CVODE step).
   int tabulate = 65;
   // The period of each quasilinearization iteration (the transition matrix and the particular
   // solution together, 3.29-3.33) with a table: dop853 (the default) = DOP853 in uniform steps on the
