@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "hhc/response/floquet_integrator.hpp"
 
@@ -424,4 +425,34 @@ TEST(FloquetIntegrator, AffinePeriodOnAStiffSystem) {
   EXPECT_LT(ephi, 1e-8);
   EXPECT_LT(ep, 1e-8);
   EXPECT_LE(std::max(ephi, ep), r.info.error_estimate);
+}
+
+// Two threads: the passes of each new pair run concurrently; samples, end point and bookkeeping are
+// bitwise those of one thread (a tolerance that needs a retry, so that both a new pair and a
+// doubling occur).
+TEST(FloquetIntegrator, AffinePeriodOnTwoThreadsIsBitwiseTheSerialOne) {
+  const Periodic p;
+  Eigen::VectorXd g(6);
+  g << 0.0, 0.3, 0.0, -0.2, 0.0, 0.5;
+  auto Af = [&](double psi, Eigen::MatrixXd& out) {
+    out.resize(6, 7);
+    out.leftCols(6) = p.A(psi);
+    out.col(6) = (p.S * std::sin(psi)).exp() * g;
+  };
+  MonodromyOptions o;
+  o.tolerance = 1e-10;
+  o.initial_steps = 24;
+  const AffinePeriod a = affine_period_dop853(Af, 6, 48, o, 1), b = affine_period_dop853(Af, 6, 48, o, 2);
+  ASSERT_TRUE(a.info.converged);
+  EXPECT_GT(a.info.total_steps, 3L * a.info.steps / 2);  // more than one pair
+  EXPECT_EQ(a.info.steps, b.info.steps);
+  EXPECT_EQ(a.info.total_steps, b.info.total_steps);
+  EXPECT_EQ(a.info.evaluations, b.info.evaluations);
+  EXPECT_EQ(a.info.error_estimate, b.info.error_estimate);
+  EXPECT_EQ(a.end.size(), b.end.size());
+  EXPECT_EQ(std::memcmp(a.end.data(), b.end.data(), sizeof(double) * static_cast<std::size_t>(a.end.size())), 0);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t j = 0; j < a.samples.size(); ++j)
+    EXPECT_EQ(std::memcmp(a.samples[j].data(), b.samples[j].data(),
+                          sizeof(double) * static_cast<std::size_t>(a.samples[j].size())), 0) << j;
 }

@@ -570,7 +570,7 @@ Eigen::MatrixXd monodromy_lawson8(const SplitPeriodicSystem& S, const MonodromyO
 }
 
 AffinePeriod affine_period_dop853(const std::function<void(double, Eigen::MatrixXd&)>& Af, int n, int outputs,
-                                  const MonodromyOptions& o) {
+                                  const MonodromyOptions& o, int threads) {
   if (n < 1 || outputs < 1 || !Af) throw std::invalid_argument("affine_period_dop853: n and outputs must be positive");
   AffinePeriod res;
   MonodromyInfo& inf = res.info;
@@ -586,22 +586,33 @@ AffinePeriod affine_period_dop853(const std::function<void(double, Eigen::Matrix
   };
   int N = round_up(std::max(1, o.initial_steps));
   inf.error_estimate = std::numeric_limits<double>::infinity();  // until a pair is compared
-  if (2 * N > o.max_steps) return res;
-  Eigen::MatrixXd coarse = affine_pass(Af, n, o.period, N, inf.evaluations);
-  inf.total_steps = N;
+  Eigen::MatrixXd coarse;
+  bool have_coarse = false;  // the previous fine pass, after a doubling
   for (;;) {
     if (2 * N > o.max_steps) break;
-    res.end = affine_pass(Af, n, o.period, 2 * N, inf.evaluations, outputs, &res.samples);
-    inf.total_steps += 2 * N;
+    if (have_coarse) {
+      res.end = affine_pass(Af, n, o.period, 2 * N, inf.evaluations, outputs, &res.samples);
+      inf.total_steps += 2 * N;
+    } else {
+      // A new pair: the two passes are independent, on two threads when there are (each pass's
+      // arithmetic is the same on any thread, so the result is bitwise that of one).
+      long ev[2] = {0, 0};
+      parallel_ranges(std::min(threads, 2), 2, [&](int b, int e) {
+        for (int p = b; p < e; ++p) {
+          if (p == 0) coarse = affine_pass(Af, n, o.period, N, ev[0]);
+          else res.end = affine_pass(Af, n, o.period, 2 * N, ev[1], outputs, &res.samples);
+        }
+      });
+      inf.evaluations += ev[0] + ev[1];
+      inf.total_steps += 3 * N;
+    }
     inf.steps = 2 * N;
     inf.error_estimate = estimate(res.end, coarse);
     if (!std::isfinite(inf.error_estimate)) {
       // A pass outside the explicit method's stability region (a stiff system at a step count its
-      // eigenvalues do not allow): four times the steps, a new pair.
+      // eigenvalues do not allow, or a diverging A): four times the steps, a new pair.
       N *= 4;
-      if (2 * N > o.max_steps) break;
-      coarse = affine_pass(Af, n, o.period, N, inf.evaluations);
-      inf.total_steps += N;
+      have_coarse = false;
       continue;
     }
     if (inf.error_estimate <= o.tolerance) {
@@ -614,12 +625,11 @@ AffinePeriod affine_period_dop853(const std::function<void(double, Eigen::Matrix
     const int want = 2 * round_up(N * std::min(grow, 4.0));
     if (want <= 4 * N) {
       coarse = res.end;  // a copy: res.end stays the fine pass of res.samples if the loop stops here
+      have_coarse = true;
       N *= 2;
     } else {
       N = want / 2;
-      if (2 * N > o.max_steps) break;
-      coarse = affine_pass(Af, n, o.period, N, inf.evaluations);
-      inf.total_steps += N;
+      have_coarse = false;
     }
   }
   return res;

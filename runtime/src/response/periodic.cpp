@@ -293,7 +293,8 @@ void downwash(const BladeModel& model, const Controls& c, const FourierSeries& y
       const double psi = 2 * kPi * j / N;
       y.eval(psi, &a, &ad, &add);
       const auto Hv = model.options().aero == AeroModel::typical_section ? station_values(H_TS, psi) : station_values(H, psi);
-      model.evaluate(a, ad, add, psi, c, Hv, false, ev, h_predictor);
+      // Q alone (the aerodynamic kernel; bitwise the Q of the residual evaluation, test_response.cpp).
+      model.evaluate_downwash(a, ad, add, psi, c, Hv, ev, h_predictor);
       for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[static_cast<std::size_t>(s)].Q;
     }
   });
@@ -357,7 +358,7 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
       const double stable = std::isfinite(rho) ? std::ceil(2 * kPi * rho / 2.0 / 2.0) : 0.0;
       mo.initial_steps = std::max(N / 2, static_cast<int>(std::min(stable, static_cast<double>(mo.max_steps))));
       AffinePeriod ap = affine_period_dop853(
-          [&data](double psi, Eigen::MatrixXd& Bf) { data.grid.eval(psi, Bf.data()); }, n, N, mo);
+          [&data](double psi, Eigen::MatrixXd& Bf) { data.grid.eval(psi, Bf.data()); }, n, N, mo, opt.threads);
       if (!ap.info.converged) {
         std::ostringstream msg;
         msg << std::setprecision(3) << "DOP853 period: ";

@@ -102,7 +102,7 @@ SensitivityResult periodic_sensitivity(const BladeModel& model, const Controls& 
     for (int j = 0; j < N; ++j) {
       const double psi = 2 * kPi * j / N;
       conv.y.eval(psi, &a, &ad, &add);
-      model.evaluate(a, ad, add, psi, controls, {}, false, ev);
+      model.evaluate_downwash(a, ad, add, psi, controls, {}, ev);  // Q alone: bitwise the residual evaluation's
       for (int s = 0; s < ns; ++s) samples(s, j) = ev.stations[sz(s)].Q;
     }
     const FourierSeries Q0 = fourier_fit(samples, nh), H0 = h_from_q(Q0, kst);

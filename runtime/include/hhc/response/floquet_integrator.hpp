@@ -184,7 +184,9 @@ struct AffinePeriod {
   Eigen::MatrixXd end;                   // Z(period)
   MonodromyInfo info;                    // steps: the fine pass; total_steps: all passes
 };
+// With threads >= 2 the two passes of a new pair run on two threads (Af is then called concurrently:
+// it must be safe to call so); the result is bitwise that of one thread.
 AffinePeriod affine_period_dop853(const std::function<void(double, Eigen::MatrixXd&)>& Af, int n, int outputs,
-                                  const MonodromyOptions& options = {});
+                                  const MonodromyOptions& options = {}, int threads = 1);
 
 }  // namespace hhc::response
