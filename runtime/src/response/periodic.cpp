@@ -10,6 +10,7 @@
 #include <complex>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -331,14 +332,13 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
   const bool predictor = model.options().aero == AeroModel::unsteady && opt.h_predictor != 0.0;
   OdeData data{&model, &controls, &res.y, predictor ? &HQ : &res.H, &res.H_TS, opt.jacobian, opt.fd_step,
                predictor ? opt.h_predictor : 0.0, n, opt.threads, 0, 0, 0.0, {}, {}, 0, {}, {}, {}};
-  AdamsIntegrator cv(static_cast<long>(n) * (n + 1), rhs, &data);
+  // CVODE only where it integrates (no table, or PeriodIntegrator::cvode): created at its first period.
+  std::unique_ptr<AdamsIntegrator> cvp;
   auto reset_Z = [&]() {
-    Eigen::Map<Eigen::MatrixXd> z(cv.state(), n, n + 1);
+    Eigen::Map<Eigen::MatrixXd> z(cvp->state(), n, n + 1);
     z.setZero();
     z.rightCols(n).setIdentity();
   };
-  reset_Z();
-  cv.init(0.0, 200000);
   double rtol = opt.rtol_start;
   Eigen::MatrixXd Phi(n, n);
   // One period of the transition matrix and the particular solution (3.29, 3.32), sampled at N azimuths.
@@ -377,6 +377,12 @@ ResponseResult solve_periodic(const BladeModel& model, const Controls& controls,
       data.period_steps += ap.info.total_steps;
       return true;
     }
+    if (!cvp) {
+      cvp = std::make_unique<AdamsIntegrator>(static_cast<long>(n) * (n + 1), rhs, &data);
+      reset_Z();
+      cvp->init(0.0, 200000);
+    }
+    AdamsIntegrator& cv = *cvp;
     reset_Z();
     cv.reinit(0.0);
     cv.set_tolerances(tol, tol * 1e-3);
